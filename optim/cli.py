@@ -1,0 +1,347 @@
+"""Command line: ``python -m optim COMMAND …`` (also installed as ``optim``).
+
+Exit codes (DESIGN.md §2): 0 done; 1 the run failed (no feasible design); 2 bad input, with a
+one-line message naming the file, the key path, the value and what was expected; 130 interrupted
+(what was found so far is written and marked partial).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import signal
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+import numpy as np
+
+from optim.errors import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED, InputError
+
+DESCRIPTION = """\
+Design optimisation of radio-telescope mechanisms. A YAML config names a mechanism model, its
+design variables and bounds, objectives, constraints and a solver; `run` writes the Pareto front
+as CSV in a new run directory under results/."""
+
+EPILOG = """\
+examples:
+  python -m optim run configs/qtt.yaml
+  python -m optim run configs/qtt.yaml --set algorithm.pop_size=40 --set algorithm.termination.n_gen=20
+  python -m optim evaluate configs/qtt.yaml --design r_B1_mm=2709.15,r_B2_mm=2885.22,...
+  python -m optim evaluate configs/qtt.yaml --from-csv results/qtt/run-.../pareto.csv --row 0 --json
+  python -m optim analyze configs/qtt.yaml --out results/qtt/table3
+  python -m optim list
+
+exit codes: 0 done, 1 run failed, 2 bad input, 130 interrupted"""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="optim", description=DESCRIPTION, epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--debug", action="store_true",
+                        help="show the full traceback of an error instead of the one-line message")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    def add_config(p: argparse.ArgumentParser) -> None:
+        p.add_argument("config", metavar="CONFIG", help="YAML config file, e.g. configs/qtt.yaml")
+        p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
+                       help="override a config key before validation (value parsed as YAML); repeatable, "
+                            "e.g. --set algorithm.pop_size=50")
+
+    def add_design(p: argparse.ArgumentParser, default_text: str) -> None:
+        p.add_argument("--design", metavar="NAME=VALUE,…",
+                       help=f"the design, every variable by name in its unit ({default_text})")
+        p.add_argument("--from-csv", metavar="FILE", type=Path,
+                       help="take the design from a row of a CSV with the variables as columns (a pareto.csv)")
+        p.add_argument("--row", type=int, default=None, metavar="N",
+                       help="row of --from-csv, 0 = first data row (default 0)")
+
+    run = sub.add_parser("run", help="solve a config and write a run directory",
+                         description="Solve the config's problem and write pareto.csv, history.csv, "
+                                     "config.yaml and run.json to a new run directory.")
+    add_config(run)
+    run.add_argument("--out", type=Path, metavar="DIR",
+                     help="run directory (must not exist or be empty); default results/<config name>/run-<time>")
+    run.add_argument("--seed", type=int, metavar="N", help="random seed (same as --set algorithm.seed=N)")
+    run.add_argument("--quiet", action="store_true", help="no progress lines, only the final summary")
+
+    ev = sub.add_parser("evaluate", help="objectives, constraints and feasibility of one design",
+                        description="Evaluate one design with the same code the solvers use.")
+    add_config(ev)
+    add_design(ev, "default: the config's reference_design")
+    ev.add_argument("--json", action="store_true",
+                    help="print one JSON object with keys design, objectives, constraints, feasible")
+
+    an = sub.add_parser("analyze", help="the problem's own tables and figures for one design",
+                        description="Write the problem's analysis tables and figures for one design "
+                                    "and say where the design stands against the latest run's front.")
+    add_config(an)
+    add_design(an, "default: the config's reference_design")
+    an.add_argument("--out", type=Path, metavar="DIR",
+                    help="output directory (created; default results/<config name>/analysis-<time>)")
+
+    sub.add_parser("list", help="the registered problems and the example configs")
+    return parser
+
+
+# ------------------------------------------------------------------------------------------------
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return EXIT_BAD_INPUT
+    handlers = {"run": cmd_run, "evaluate": cmd_evaluate, "analyze": cmd_analyze, "list": cmd_list}
+    try:
+        return handlers[args.command](args)
+    except InputError as exc:
+        if args.debug:
+            raise
+        print(f"error: {exc.message}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def _load(args: argparse.Namespace, extra_overrides: Sequence[str] = ()):
+    from optim.config import load_config
+    from optim.registry import build_problem
+
+    loaded = load_config(args.config, [*args.overrides, *extra_overrides])
+    return loaded, build_problem(loaded)
+
+
+def resolved_config_yaml(loaded, problem) -> str:
+    """The config with every default filled in: running it again reproduces the run."""
+    import yaml
+
+    data = loaded.config.model_dump(mode="json")
+    data["problem"]["parameters"] = problem.parameters.model_dump(mode="json")
+    data["problem"]["variables"] = {v.name: [v.lower, v.upper] for v in problem.variables}
+    data["problem"]["objectives"] = problem.objective_names
+    data["problem"]["constraints"] = {
+        c.name: c.name in problem.constraint_names for c in problem.constraint_specs
+    }
+    return yaml.safe_dump(data, sort_keys=False, default_flow_style=None, allow_unicode=True)
+
+
+def _progress_printer(problem, settings, every: int):
+    total = settings.termination.n_gen
+    names = problem.objective_names
+
+    def report(row: dict[str, float]) -> None:
+        gen = int(row["generation"])
+        if gen % every and gen != 1 and gen != total:
+            return
+        best = "  ".join(
+            f"{n}={row[f'best_{n}']:.4g}" if math.isfinite(row[f"best_{n}"]) else f"{n}=–" for n in names
+        )
+        of = f"/{total}" if total else ""
+        print(f"gen {gen:>4}{of}  evals {int(row['evaluations']):>7}  feasible {int(row['feasible']):>4}"
+              f"  front {int(row['front_size']):>4}  best {best}", file=sys.stderr, flush=True)
+
+    return report
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from optim.results import CONFIG_YAML, atomic_write_text, new_run_directory, write_run
+    from optim.solvers import solve
+
+    started = time.time()
+    loaded, problem = _load(args, [f"algorithm.seed={args.seed}"] if args.seed is not None else [])
+    config = loaded.config
+    run_dir = new_run_directory(Path(config.output.root), loaded.run_name, args.out)
+    resolved = resolved_config_yaml(loaded, problem)
+    atomic_write_text(run_dir / CONFIG_YAML, resolved)
+    settings = config.algorithm
+    if not args.quiet:
+        print(f"{problem.name}: {problem.n_var} variables, {problem.n_obj} objectives, {problem.n_constr} "
+              f"constraints; {settings.name} pop {settings.pop_size}, seed {settings.seed} → {run_dir}",
+              file=sys.stderr, flush=True)
+    progress = None if args.quiet else _progress_printer(problem, settings, config.output.progress_every)
+
+    previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
+    try:
+        result = solve(problem, settings, progress)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    info = write_run(run_dir, problem, result, resolved, settings.seed, started)
+
+    print(f"{info['status']}: {result.message}")
+    print(f"front: {len(result.X)} designs → {run_dir / 'pareto.csv'}")
+    for k, objective in enumerate(problem.objectives):
+        if len(result.F):
+            column = result.F[:, k]
+            print(f"  {objective.name}: {np.min(column):.6g} … {np.max(column):.6g} ({objective.sense})")
+    t = info["timings_s"]
+    print(f"time: {info['wall_time_s']:.1f} s (evaluation {t['evaluation']:.1f} s, solver {t['solver']:.1f} s, "
+          f"io {t['io']:.2f} s), {result.n_eval} evaluations")
+    if result.partial:
+        return EXIT_INTERRUPTED
+    return EXIT_OK if result.success else EXIT_RUN_FAILED
+
+
+def _raise_keyboard_interrupt(signum, frame):  # noqa: ARG001 - signal handler signature
+    raise KeyboardInterrupt
+
+
+# ------------------------------------------------------------------------------------------------
+# one design
+
+
+def parse_design_argument(text: str) -> dict[str, float]:
+    """``NAME=VALUE,NAME=VALUE`` → dict (values must be numbers)."""
+    design: dict[str, float] = {}
+    for item in filter(None, (part.strip() for part in text.split(","))):
+        if "=" not in item:
+            raise InputError(f"--design: '{item}' is not NAME=VALUE")
+        name, value = (s.strip() for s in item.split("=", 1))
+        try:
+            number = float(value)
+        except ValueError:
+            raise InputError(f"--design: {name}: got '{value}', expected a number") from None
+        if name in design:
+            raise InputError(f"--design: {name} is given twice")
+        design[name] = number
+    if not design:
+        raise InputError("--design: empty; expected NAME=VALUE,NAME=VALUE,…")
+    return design
+
+
+def design_from_csv(path: Path, row: int, names: Sequence[str]) -> dict[str, float]:
+    """The variables of one row of a CSV (e.g. a pareto.csv)."""
+    import pandas as pd
+
+    if not path.is_file():
+        raise InputError(f"--from-csv {path}: no such file")
+    try:
+        frame = pd.read_csv(path)
+    except pd.errors.EmptyDataError:
+        raise InputError(f"--from-csv {path}: empty file, expected a header and at least one row") from None
+    except (pd.errors.ParserError, UnicodeDecodeError) as exc:
+        raise InputError(f"--from-csv {path}: not a readable CSV ({str(exc).splitlines()[0]})") from None
+    missing = [n for n in names if n not in frame.columns]
+    if missing:
+        raise InputError(f"--from-csv {path}: missing column{'s' if len(missing) > 1 else ''} "
+                         f"{', '.join(missing)} (the problem's variables)")
+    if not 0 <= row < len(frame):
+        raise InputError(f"--from-csv {path}: --row {row} is out of range; the file has {len(frame)} data rows "
+                         f"(0 … {len(frame) - 1})")
+    design = {}
+    for name in names:
+        value = frame[name].iloc[row]
+        try:
+            design[name] = float(value)
+        except (TypeError, ValueError):
+            raise InputError(f"--from-csv {path}: row {row}, column {name}: got {value!r}, expected a number") \
+                from None
+    return design
+
+
+def choose_design(args: argparse.Namespace, problem, loaded) -> tuple[dict[str, float], str]:
+    """The design of --design, --from-csv/--row or the config's reference_design, validated."""
+    if args.design and args.from_csv:
+        raise InputError("--design and --from-csv: give one of them, not both")
+    if args.row is not None and not args.from_csv:
+        raise InputError("--row: needs --from-csv FILE")
+    if args.design:
+        return problem.check_design(parse_design_argument(args.design), "--design"), "--design"
+    if args.from_csv:
+        row = args.row or 0
+        where = f"--from-csv {args.from_csv} --row {row}"
+        design = design_from_csv(args.from_csv, row, problem.variable_names)
+        return problem.check_design(design, where), where
+    if problem.reference_design is None:
+        raise InputError(f"{loaded.path}: problem.reference_design is not set; give --design or --from-csv")
+    return dict(problem.reference_design), f"{loaded.path}: problem.reference_design"
+
+
+def _finite_or_none(value: float) -> float | None:
+    return value if math.isfinite(value) else None
+
+
+def cmd_evaluate(args: argparse.Namespace) -> int:
+    loaded, problem = _load(args)
+    design, source = choose_design(args, problem, loaded)
+    objectives, constraints, feasible = problem.evaluate_design(design)
+    if args.json:
+        print(json.dumps({
+            "design": design,
+            "objectives": {k: _finite_or_none(v) for k, v in objectives.items()},
+            "constraints": constraints,
+            "feasible": feasible,
+        }, indent=2))
+        return EXIT_OK
+    width = max(len(n) for n in [*design, *objectives, *constraints])
+    print(f"design ({source}):")
+    for name, value in design.items():
+        print(f"  {name:<{width}}  {value:.6g}")
+    print("objectives:")
+    for objective in problem.objectives:
+        value = objectives[objective.name]
+        text = f"{value:.6g}" if math.isfinite(value) else "undefined (model not evaluable)"
+        print(f"  {objective.name:<{width}}  {text}  ({objective.sense})")
+    print("constraints (g ≤ 0 is feasible):")
+    for name, value in constraints.items():
+        print(f"  {name:<{width}}  {value:+.4g}  {'ok' if value <= 0 else 'VIOLATED'}")
+    print(f"feasible: {'yes' if feasible else 'no'}")
+    return EXIT_OK
+
+
+def cmd_analyze(args: argparse.Namespace) -> int:
+    from optim.pareto import standing_against_front
+    from optim.results import latest_run
+
+    loaded, problem = _load(args)
+    design, source = choose_design(args, problem, loaded)
+    if not hasattr(problem, "analyze"):
+        raise InputError(f"{loaded.path}: problem '{problem.name}' has no analysis")
+    if args.out is None:
+        out = Path(loaded.config.output.root) / loaded.run_name / time.strftime("analysis-%Y%m%d-%H%M%S")
+    else:
+        out = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    written = problem.analyze(design, out)
+    print(f"design: {source}")
+    for path, description in written.items():
+        print(f"  wrote {path}: {description}")
+
+    objectives, _, feasible = problem.evaluate_design(design)
+    run = latest_run(Path(loaded.config.output.root), loaded.run_name)
+    if run is None:
+        print(f"no completed run under {Path(loaded.config.output.root) / loaded.run_name} to compare with; "
+              f"`python -m optim run {loaded.path}` makes one")
+        return EXIT_OK
+    import pandas as pd
+
+    front = pd.read_csv(run / "pareto.csv")
+    names = problem.objective_names
+    if not set(names) <= set(front.columns):
+        print(f"latest run {run} has other objectives ({', '.join(front.columns)}); not compared")
+        return EXIT_OK
+    point = np.array([objectives[n] for n in names])
+    senses = [o.sense for o in problem.objectives]
+    print(f"against the front of {run} ({len(front)} designs), evaluated by the same code:")
+    print("  " + standing_against_front(point, front[names].to_numpy(float), names, senses, feasible))
+    return EXIT_OK
+
+
+def cmd_list(args: argparse.Namespace) -> int:  # noqa: ARG001
+    from optim.registry import PROBLEMS, resolve_problem_class
+
+    print("problems:")
+    for name in PROBLEMS:
+        cls = resolve_problem_class(name)
+        print(f"  {name:<10} {cls.title}")
+    configs = sorted(Path("configs").glob("*.yaml"))
+    if configs:
+        print("configs:")
+        for path in configs:
+            print(f"  {path}")
+    return EXIT_OK

@@ -1,0 +1,369 @@
+"""Run configuration: YAML → typed, validated objects.
+
+A config has three sections (README.md, "Configs"):
+
+``problem``
+    ``name`` (a registered short name or ``module:Class``), ``parameters`` (the problem's fixed
+    parameters, validated by the problem's own ``Parameters`` model), ``variables`` (bounds
+    overrides, ``name: [lower, upper]``), ``objectives`` (the active ones, by name),
+    ``constraints`` (``name: true|false`` to switch one on or off) and ``reference_design``
+    (a published design to compare against).
+``algorithm``
+    The solver and its settings (NSGA-II: population, termination, seed, operators).
+``output``
+    Where the run directory goes and how often progress is printed.
+
+Overrides (``--set a.b=value``, value parsed as YAML) are applied to the raw mapping before
+validation, so an override is checked exactly like the file. Every error is an
+:class:`~optim.errors.ConfigError` whose one-line message names the file (or the ``--set``
+argument), the key path, the value and what was expected, with "did you mean" for a misspelt key.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import re
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Annotated, Any, Literal, Union
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from optim.errors import ConfigError, did_you_mean
+
+
+class StrictModel(BaseModel):
+    """Base of every config model: unknown keys and NaN/inf are errors."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
+
+
+Bounds = tuple[float, float]
+
+
+class ProblemSection(StrictModel):
+    """``problem:`` — which model, its fixed parameters, bounds, active objectives/constraints."""
+
+    name: str = Field(description="registered problem name (see `optim list`) or 'module:Class'")
+    parameters: dict[str, Any] = Field(default_factory=dict)
+    variables: dict[str, Bounds] = Field(default_factory=dict)
+    objectives: list[str] | None = None
+    constraints: dict[str, bool] = Field(default_factory=dict)
+    reference_design: dict[str, float] | None = None
+
+    @field_validator("variables")
+    @classmethod
+    def _bounds_ordered(cls, value: dict[str, Bounds]) -> dict[str, Bounds]:
+        for name, (lower, upper) in value.items():
+            if not lower < upper:
+                raise ValueError(
+                    f"bounds of '{name}' are [{lower:g}, {upper:g}]; expected [lower, upper] with lower < upper"
+                )
+        return value
+
+    @field_validator("objectives")
+    @classmethod
+    def _objectives_non_empty(cls, value: list[str] | None) -> list[str] | None:
+        if value is not None and not value:
+            raise ValueError("expected at least one objective")
+        if value is not None and len(set(value)) != len(value):
+            raise ValueError(f"objectives listed twice in {value}")
+        return value
+
+
+class Termination(StrictModel):
+    """Stop after ``n_gen`` generations or ``n_eval`` evaluations (exactly one)."""
+
+    n_gen: int | None = Field(default=None, ge=1)
+    n_eval: int | None = Field(default=None, ge=1)
+
+    @model_validator(mode="after")
+    def _exactly_one(self) -> Termination:
+        if (self.n_gen is None) == (self.n_eval is None):
+            raise ValueError("expected exactly one of 'n_gen' or 'n_eval'")
+        return self
+
+
+class SBXCrossover(StrictModel):
+    """Simulated binary crossover; defaults are pymoo's NSGA-II defaults."""
+
+    prob: float = Field(default=0.9, ge=0.0, le=1.0, description="probability that a mating crosses over")
+    prob_var: float = Field(default=0.5, ge=0.0, le=1.0, description="probability per variable")
+    eta: float = Field(default=15.0, gt=0.0, description="distribution index")
+
+
+class PolynomialMutation(StrictModel):
+    """Polynomial mutation; defaults are pymoo's NSGA-II defaults."""
+
+    prob: float = Field(default=0.9, ge=0.0, le=1.0, description="probability that an offspring mutates")
+    prob_var: float | None = Field(default=None, ge=0.0, le=1.0,
+                                   description="probability per variable; null = min(0.5, 1/n_var)")
+    eta: float = Field(default=20.0, gt=0.0, description="distribution index")
+
+
+class NSGA2Settings(StrictModel):
+    """``algorithm: {name: nsga2, …}`` — pymoo's NSGA-II (Deb et al. 2002)."""
+
+    name: Literal["nsga2"]
+    pop_size: int = Field(default=100, ge=4)
+    n_offsprings: int | None = Field(default=None, ge=1)
+    termination: Termination = Field(default_factory=lambda: Termination(n_gen=100))
+    seed: int = Field(default=1, ge=0)
+    crossover: SBXCrossover = Field(default_factory=SBXCrossover)
+    mutation: PolynomialMutation = Field(default_factory=PolynomialMutation)
+    eliminate_duplicates: bool = True
+
+
+AlgorithmSettings = Annotated[Union[NSGA2Settings], Field(discriminator="name")]  # noqa: UP007
+
+
+class OutputSection(StrictModel):
+    """``output:`` — where run directories go and how chatty the run is."""
+
+    root: str = "results"
+    name: str | None = Field(default=None, description="sub-directory of root; default the config's stem")
+    progress_every: int = Field(default=10, ge=1, description="print progress every N generations")
+
+
+class Config(StrictModel):
+    """A whole run configuration."""
+
+    problem: ProblemSection
+    algorithm: AlgorithmSettings
+    output: OutputSection = Field(default_factory=OutputSection)
+
+
+@dataclass
+class LoadedConfig:
+    """A validated config together with where it came from."""
+
+    config: Config
+    path: Path
+    raw: dict[str, Any]
+    overrides: list[str] = field(default_factory=list)
+
+    @property
+    def run_name(self) -> str:
+        return self.config.output.name or self.path.stem
+
+
+# --------------------------------------------------------------------------------------------
+# Overrides
+
+
+def apply_overrides(raw: dict[str, Any], overrides: list[str]) -> dict[str, Any]:
+    """Return a copy of ``raw`` with each ``a.b.c=value`` applied (value parsed as YAML)."""
+    result = copy.deepcopy(raw)
+    for item in overrides:
+        if "=" not in item:
+            raise ConfigError(f"--set {item}: expected KEY.PATH=VALUE, e.g. algorithm.pop_size=50")
+        key, text = item.split("=", 1)
+        parts = key.strip().split(".")
+        if not all(parts):
+            raise ConfigError(f"--set {item}: '{key}' is not a key path like algorithm.pop_size")
+        try:
+            value = yaml.safe_load(text) if text.strip() else None
+        except yaml.YAMLError as exc:
+            raise ConfigError(f"--set {item}: value '{text}' is not valid YAML ({_yaml_problem(exc)})") from None
+        node: Any = result
+        for depth, part in enumerate(parts[:-1]):
+            child = node.get(part) if isinstance(node, dict) else None
+            if child is None and isinstance(node, dict):
+                child = node[part] = {}
+            if not isinstance(child, dict):
+                where = ".".join(parts[: depth + 1])
+                raise ConfigError(f"--set {item}: '{where}' is {child!r}, not a section with keys")
+            node = child
+        node[parts[-1]] = value
+    return result
+
+
+# --------------------------------------------------------------------------------------------
+# Loading
+
+
+def load_config(path: str | Path, overrides: list[str] | None = None) -> LoadedConfig:
+    """Read, override and validate a config file, including the problem's own parameters.
+
+    Raises
+    ------
+    ConfigError
+        With a one-line message: file, key path, value, expectation.
+    """
+    path = Path(path)
+    overrides = list(overrides or [])
+    if not path.exists():
+        raise ConfigError(f"{path}: no such config file")
+    if path.is_dir():
+        raise ConfigError(f"{path}: is a directory, expected a YAML config file")
+    try:
+        raw = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: malformed YAML: {_yaml_problem(exc)}") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path}: not a text file, expected YAML") from None
+    if raw is None:
+        raw = {}
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{path}: top level is a {type(raw).__name__}, expected a mapping with "
+                          "'problem' and 'algorithm'")
+    merged = apply_overrides(raw, overrides)
+    try:
+        config = Config.model_validate(merged)
+    except ValidationError as exc:
+        raise ConfigError(describe_validation_error(exc, Config, path, overrides, merged)) from None
+    loaded = LoadedConfig(config=config, path=path, raw=merged, overrides=overrides)
+    # The problem validates its own section; imported here to keep config free of model imports.
+    from optim.registry import build_problem
+
+    build_problem(loaded)  # raises ConfigError on a bad problem section
+    return loaded
+
+
+def _yaml_problem(exc: yaml.YAMLError) -> str:
+    mark = getattr(exc, "problem_mark", None)
+    problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+    if mark is not None:
+        return f"line {mark.line + 1}, column {mark.column + 1}: {problem}"
+    return str(problem)
+
+
+# --------------------------------------------------------------------------------------------
+# Turning pydantic's errors into one line
+
+
+def describe_validation_error(
+    exc: ValidationError,
+    model: type[BaseModel],
+    path: Path | str,
+    overrides: list[str] | None = None,
+    raw: Any = None,
+    prefix: tuple[str | int, ...] = (),
+) -> str:
+    """One line for the first error of ``exc`` (and how many more there are)."""
+    errors = exc.errors(include_url=False)
+    first = errors[0]
+    loc = tuple(first["loc"])
+    loc_in_model = _strip_union_tags(model, loc)
+    keypath = ".".join(str(p) for p in (*prefix, *loc_in_model)) or "(top level)"
+    source = _source_of(keypath, path, overrides or [])
+    kind = first["type"]
+    if kind == "extra_forbidden":
+        allowed = _allowed_keys(model, loc_in_model[:-1])
+        what = f"unknown key{did_you_mean(str(loc_in_model[-1]), allowed)}"
+        if allowed and not did_you_mean(str(loc_in_model[-1]), allowed):
+            what += f" (expected one of: {', '.join(sorted(allowed))})"
+    elif kind == "missing":
+        what = "missing required key"
+    else:
+        what = f"got {_short(first.get('input'))}, {_expected(first['msg'])}"
+    more = f" (and {len(errors) - 1} more error{'s' if len(errors) > 2 else ''})" if len(errors) > 1 else ""
+    return f"{source}: {keypath}: {what}{more}"
+
+
+def _source_of(keypath: str, path: Path | str, overrides: list[str]) -> str:
+    for item in reversed(overrides):
+        key = item.split("=", 1)[0].strip()
+        if keypath == key or keypath.startswith(key + ".") or key.startswith(keypath + "."):
+            return f"--set {item} (on {path})"
+    return str(path)
+
+
+def _expected(msg: str) -> str:
+    msg = re.sub(r"^Value error, ", "", msg)
+    msg = re.sub(r"^Assertion failed, ", "", msg)
+    msg = re.sub(r"^Input should be ", "expected ", msg)
+    msg = msg.replace("Input should be ", "expected ")
+    msg = msg.replace("finite number", "finite number (not NaN or inf)")
+    return msg[0].lower() + msg[1:] if msg else msg
+
+
+def _short(value: Any) -> str:
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _unwrap(annotation: Any) -> list[Any]:
+    """The concrete types an annotation may hold (Optional/Union/Annotated removed)."""
+    origin = typing.get_origin(annotation)
+    if origin is Annotated:
+        return _unwrap(typing.get_args(annotation)[0])
+    if origin in (Union, types.UnionType):
+        out: list[Any] = []
+        for arg in typing.get_args(annotation):
+            out.extend(_unwrap(arg))
+        return out
+    return [annotation]
+
+
+def _models_in(annotation: Any) -> list[type[BaseModel]]:
+    return [a for a in _unwrap(annotation) if isinstance(a, type) and issubclass(a, BaseModel)]
+
+
+def _strip_union_tags(model: type[BaseModel], loc: tuple[Any, ...]) -> tuple[Any, ...]:
+    """Remove the discriminator tags pydantic inserts into ``loc`` (e.g. ``algorithm.nsga2.x``)."""
+    out: list[Any] = []
+    candidates: list[Any] = [model]
+    for step in loc:
+        models = [c for c in candidates if isinstance(c, type) and issubclass(c, BaseModel)]
+        if models and isinstance(step, str) and not any(step in m.model_fields for m in models):
+            tagged = [m for m in models if _tag_of(m) == step]
+            if tagged:
+                candidates = tagged
+                continue
+        out.append(step)
+        candidates = _descend(candidates, step)
+    return tuple(out)
+
+
+def _tag_of(model: type[BaseModel]) -> str | None:
+    name_field = model.model_fields.get("name")
+    if name_field is None:
+        return None
+    args = typing.get_args(name_field.annotation)
+    return args[0] if typing.get_origin(name_field.annotation) is Literal and args else None
+
+
+def _descend(candidates: list[Any], step: Any) -> list[Any]:
+    nxt: list[Any] = []
+    for cand in candidates:
+        for typ in _unwrap(cand):
+            if isinstance(typ, type) and issubclass(typ, BaseModel):
+                if isinstance(step, str) and step in typ.model_fields:
+                    nxt.extend(_unwrap(typ.model_fields[step].annotation))
+            elif typing.get_origin(typ) is dict:
+                nxt.extend(_unwrap(typing.get_args(typ)[1]))
+            elif typing.get_origin(typ) in (list, tuple):
+                args = typing.get_args(typ)
+                if args:
+                    nxt.extend(_unwrap(args[0]))
+    return nxt
+
+
+def _allowed_keys(model: type[BaseModel], parent_loc: tuple[Any, ...]) -> list[str]:
+    candidates: list[Any] = [model]
+    for step in parent_loc:
+        candidates = _descend(candidates, step)
+    keys: list[str] = []
+    for m in _models_in_list(candidates):
+        keys.extend(k for k in m.model_fields if k not in keys)
+    return keys
+
+
+def _models_in_list(candidates: list[Any]) -> list[type[BaseModel]]:
+    out: list[type[BaseModel]] = []
+    for c in candidates:
+        out.extend(_models_in(c))
+    return out
+
+
+def dump_resolved(loaded: LoadedConfig) -> str:
+    """The resolved config (defaults filled in, overrides applied) as YAML: rerunning it reproduces the run."""
+    data = loaded.config.model_dump(mode="json")
+    return yaml.safe_dump(data, sort_keys=False, default_flow_style=None)

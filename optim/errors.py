@@ -1,0 +1,46 @@
+"""Errors a user can meet, each rendered by the CLI as one line and exit code 2.
+
+An :class:`InputError` is bad input (a config, an argument, a CSV): its message names the source
+(file or argument), the location (key path, row, column), the offending value and what was expected.
+The CLI prints ``error: <message>`` and exits with :data:`EXIT_BAD_INPUT`; ``--debug`` adds the
+traceback.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+
+EXIT_OK = 0
+EXIT_RUN_FAILED = 1
+EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+
+
+class InputError(Exception):
+    """Bad input from the user; the message is one self-contained line."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message)
+        self.message = message
+
+    def __str__(self) -> str:
+        return self.message
+
+
+class ConfigError(InputError):
+    """A config file (or a ``--set`` override) that does not validate."""
+
+
+def did_you_mean(word: str, choices: Iterable[str]) -> str:
+    """Return ``"; did you mean 'x'?"`` for the closest choice, or ``""`` if none is close."""
+    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
+    return f"; did you mean '{close[0]}'?" if close else ""
+
+
+def one_of(choices: Iterable[str]) -> str:
+    """Render choices as ``'a', 'b' or 'c'``."""
+    items = [f"'{c}'" for c in choices]
+    if len(items) <= 1:
+        return "".join(items)
+    return ", ".join(items[:-1]) + " or " + items[-1]

@@ -1,0 +1,52 @@
+"""Figures, drawn off-screen (matplotlib's Agg backend) and written atomically as PNG."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+
+def _figure():
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def save_figure(fig, path: Path) -> None:
+    """Save ``fig`` to ``path`` through a temporary file and a rename."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=120, bbox_inches="tight")
+        os.replace(tmp, path)
+    finally:
+        Path(tmp).unlink(missing_ok=True)
+
+
+def line_figure(
+    path: Path, x: NDArray[np.float64], ys: NDArray[np.float64], labels: Sequence[str],
+    *, xlabel: str, ylabel: str, title: str,
+) -> None:
+    """One line per column of ``ys`` against ``x``."""
+    plt = _figure()
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    styles = ["-", "--", "-.", ":", "-", "--"]
+    for k in range(ys.shape[1]):
+        ax.plot(x, ys[:, k], styles[k % len(styles)], label=labels[k], linewidth=1.6)
+    ax.axhline(0.0, color="0.6", linewidth=0.8)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(ncol=3, fontsize="small")
+    save_figure(fig, path)
+    plt.close(fig)

@@ -1,0 +1,285 @@
+"""The Problem contract every mechanism model implements.
+
+A problem declares
+
+- its **variables** (name with unit, paper symbol, bounds, description),
+- its **objectives** (name with unit, sense ``min`` or ``max``),
+- its **constraints** (name, physical statement; values are dimensionless, ``g ≤ 0`` feasible,
+  normalised by their limit),
+- its fixed **parameters** as a pydantic model (``Parameters``), validated from the config,
+
+and evaluates a whole population at once. Objective values are returned in their natural sense
+(a maximised objective is *not* negated) and in the unit its name carries; each solver adapter
+converts senses in one place.
+
+The vocabulary (``n_var``, ``n_obj``, ``xl``, ``xu``) follows pymoo's ``Problem``; variables are
+read by name, never by position.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, replace
+from typing import ClassVar, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import BaseModel, ValidationError
+
+from optim.config import StrictModel, describe_validation_error
+from optim.errors import ConfigError, InputError, did_you_mean, one_of
+
+#: Constraint value given to a design whose model could not be evaluated at all (degenerate
+#: geometry: coincident joints, a singular matrix). Finite, so solvers rank such designs as badly
+#: infeasible instead of propagating NaN.
+INVALID_DESIGN_VIOLATION = 1.0e6
+
+
+@dataclass(frozen=True)
+class Variable:
+    """A design variable. ``name`` carries the unit (``r_B1_mm``)."""
+
+    name: str
+    lower: float
+    upper: float
+    unit: str
+    description: str
+    symbol: str = ""
+
+
+@dataclass(frozen=True)
+class Objective:
+    """An objective. ``name`` carries the unit (``max_leg_force_kN``)."""
+
+    name: str
+    sense: Literal["min", "max"]
+    unit: str
+    description: str
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """A constraint ``g ≤ 0`` (feasible), dimensionless, normalised by its limit."""
+
+    name: str
+    description: str
+    enabled: bool = True
+
+
+@dataclass
+class Evaluation:
+    """Objectives and constraints of a population.
+
+    Attributes
+    ----------
+    F : (n, n_obj) objectives, natural sense, in the units of their names; NaN only where the
+        model could not be evaluated, and then the design is infeasible.
+    G : (n, n_constr) constraints, finite, ``≤ 0`` feasible.
+    """
+
+    F: NDArray[np.float64]
+    G: NDArray[np.float64]
+
+    @property
+    def feasible(self) -> NDArray[np.bool_]:
+        ok = np.all(np.isfinite(self.F), axis=1)
+        if self.G.shape[1]:
+            ok &= np.all(self.G <= 0.0, axis=1)
+        return ok
+
+    @property
+    def violation(self) -> NDArray[np.float64]:
+        """Total constraint violation Σ max(g, 0), pymoo's CV."""
+        if not self.G.shape[1]:
+            return np.zeros(self.F.shape[0])
+        return np.sum(np.maximum(self.G, 0.0), axis=1)
+
+
+class Problem(ABC):
+    """Base class of every mechanism design problem.
+
+    Subclasses set the class attributes below and implement :meth:`_evaluate`, which returns *all*
+    objectives and constraints by name; the base class selects the active ones.
+    """
+
+    #: short name used in configs (``problem: {name: qtt}``)
+    name: ClassVar[str]
+    #: one-line description for ``optim list``
+    title: ClassVar[str]
+    #: fixed parameters, validated from ``problem.parameters``
+    Parameters: ClassVar[type[StrictModel]]
+    variable_specs: ClassVar[tuple[Variable, ...]]
+    objective_specs: ClassVar[tuple[Objective, ...]]
+    constraint_specs: ClassVar[tuple[Constraint, ...]]
+
+    def __init__(
+        self,
+        parameters: BaseModel | Mapping[str, object] | None = None,
+        *,
+        bounds: Mapping[str, tuple[float, float]] | None = None,
+        objectives: Sequence[str] | None = None,
+        constraints: Mapping[str, bool] | None = None,
+        reference_design: Mapping[str, float] | None = None,
+        source: str = "<problem>",
+    ) -> None:
+        self.source = source
+        if parameters is None or isinstance(parameters, Mapping):
+            try:
+                parameters = self.Parameters.model_validate(dict(parameters or {}))
+            except ValidationError as exc:
+                raise ConfigError(
+                    describe_validation_error(exc, self.Parameters, source, prefix=("problem", "parameters"))
+                ) from None
+        self.parameters = parameters
+
+        by_name = {v.name: v for v in self.variable_specs}
+        variables = dict(by_name)
+        for name, (lower, upper) in (bounds or {}).items():
+            if name not in by_name:
+                raise ConfigError(
+                    f"{source}: problem.variables.{name}: unknown variable of problem '{self.name}'"
+                    f"{did_you_mean(name, by_name)} (variables: {', '.join(by_name)})"
+                )
+            variables[name] = replace(by_name[name], lower=float(lower), upper=float(upper))
+        self.variables: tuple[Variable, ...] = tuple(variables.values())
+
+        all_objectives = {o.name: o for o in self.objective_specs}
+        chosen = list(objectives) if objectives is not None else list(all_objectives)
+        for name in chosen:
+            if name not in all_objectives:
+                raise ConfigError(
+                    f"{source}: problem.objectives: got '{name}', expected one of {one_of(all_objectives)}"
+                    f"{did_you_mean(name, all_objectives)}"
+                )
+        self.objectives: tuple[Objective, ...] = tuple(all_objectives[n] for n in chosen)
+
+        all_constraints = {c.name: c for c in self.constraint_specs}
+        switches = dict(constraints or {})
+        for name in switches:
+            if name not in all_constraints:
+                raise ConfigError(
+                    f"{source}: problem.constraints.{name}: unknown constraint of problem '{self.name}'"
+                    f"{did_you_mean(name, all_constraints)} (constraints: {', '.join(all_constraints)})"
+                )
+        self.constraints: tuple[Constraint, ...] = tuple(
+            c for c in self.constraint_specs if switches.get(c.name, c.enabled)
+        )
+
+        self.reference_design: dict[str, float] | None = None
+        if reference_design is not None:
+            self.reference_design = self.check_design(reference_design, f"{source}: problem.reference_design",
+                                                      check_bounds=False)
+        self._validate_setup()
+
+    # -- hooks -------------------------------------------------------------------------------
+
+    def _validate_setup(self) -> None:
+        """Problem-specific checks of parameters against each other (raise ConfigError)."""
+
+    @abstractmethod
+    def _evaluate(
+        self, X: Mapping[str, NDArray[np.float64]]
+    ) -> tuple[dict[str, NDArray[np.float64]], dict[str, NDArray[np.float64]]]:
+        """All objectives and constraints of a population, by name; ``X[name]`` has shape (n,)."""
+
+    def modelling_choices(self) -> dict[str, object]:
+        """Choices that change numbers (reference point, characteristic length…), for run.json."""
+        return {}
+
+    # -- contract ----------------------------------------------------------------------------
+
+    @property
+    def n_var(self) -> int:
+        return len(self.variables)
+
+    @property
+    def n_obj(self) -> int:
+        return len(self.objectives)
+
+    @property
+    def n_constr(self) -> int:
+        return len(self.constraints)
+
+    @property
+    def xl(self) -> NDArray[np.float64]:
+        return np.array([v.lower for v in self.variables])
+
+    @property
+    def xu(self) -> NDArray[np.float64]:
+        return np.array([v.upper for v in self.variables])
+
+    @property
+    def variable_names(self) -> list[str]:
+        return [v.name for v in self.variables]
+
+    @property
+    def objective_names(self) -> list[str]:
+        return [o.name for o in self.objectives]
+
+    @property
+    def constraint_names(self) -> list[str]:
+        return [c.name for c in self.constraints]
+
+    def evaluate(self, X: NDArray[np.float64]) -> Evaluation:
+        """Evaluate a population ``X`` of shape (n, n_var) (columns in :attr:`variables` order)."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        if X.shape[1] != self.n_var:
+            raise ValueError(f"{self.name}: X has {X.shape[1]} columns, expected n_var = {self.n_var}")
+        named = {v.name: X[:, j] for j, v in enumerate(self.variables)}
+        objectives, constraints = self._evaluate(named)
+        F = np.column_stack([np.asarray(objectives[o.name], dtype=float) for o in self.objectives])
+        if self.constraints:
+            G = np.column_stack([np.asarray(constraints[c.name], dtype=float) for c in self.constraints])
+        else:
+            G = np.zeros((X.shape[0], 0))
+        G = np.where(np.isfinite(G), G, INVALID_DESIGN_VIOLATION)
+        undefined = ~np.all(np.isfinite(F), axis=1)
+        if np.any(undefined & np.all(G <= 0.0, axis=1)):
+            # An objective the model cannot compute must come with a violated constraint that
+            # says why; anything else is a model bug, not an infeasible design.
+            rows = np.flatnonzero(undefined & np.all(G <= 0.0, axis=1))
+            raise FloatingPointError(
+                f"{self.name}: non-finite objective for designs {rows[:5].tolist()} that satisfy every "
+                "active constraint; enable the problem's validity constraint"
+            )
+        return Evaluation(F=F, G=G)
+
+    def evaluate_design(self, design: Mapping[str, float]) -> tuple[dict[str, float], dict[str, float], bool]:
+        """Objectives, constraints and feasibility of one design given by name."""
+        x = np.array([[design[v.name] for v in self.variables]])
+        ev = self.evaluate(x)
+        objectives = {o.name: float(ev.F[0, k]) for k, o in enumerate(self.objectives)}
+        constraints = {c.name: float(ev.G[0, k]) for k, c in enumerate(self.constraints)}
+        return objectives, constraints, bool(ev.feasible[0])
+
+    def check_design(
+        self, design: Mapping[str, float], where: str, *, check_bounds: bool = True
+    ) -> dict[str, float]:
+        """Validate a design given by name: every variable present, finite, within bounds."""
+        names = self.variable_names
+        unknown = [k for k in design if k not in names]
+        if unknown:
+            raise InputError(
+                f"{where}: unknown variable '{unknown[0]}'{did_you_mean(unknown[0], names)} "
+                f"(variables: {', '.join(names)})"
+            )
+        missing = [n for n in names if n not in design]
+        if missing:
+            raise InputError(f"{where}: missing variable{'s' if len(missing) > 1 else ''} {', '.join(missing)}")
+        out: dict[str, float] = {}
+        for v in self.variables:
+            value = design[v.name]
+            try:
+                value = float(value)
+            except (TypeError, ValueError):
+                raise InputError(f"{where}: {v.name}: got {value!r}, expected a number in {v.unit}") from None
+            if not np.isfinite(value):
+                raise InputError(f"{where}: {v.name}: got {value}, expected a finite number in {v.unit}")
+            if check_bounds and not (v.lower <= value <= v.upper):
+                raise InputError(
+                    f"{where}: {v.name}: got {value:g}, expected a value within its bounds "
+                    f"[{v.lower:g}, {v.upper:g}] {v.unit}"
+                )
+            out[v.name] = value
+        return out

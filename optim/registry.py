@@ -1,0 +1,58 @@
+"""Problem registry: configs name a problem by a short name or by ``module:Class``."""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING
+
+from optim.errors import ConfigError, did_you_mean, one_of
+from optim.problem import Problem
+
+if TYPE_CHECKING:
+    from optim.config import LoadedConfig
+
+#: short name → "module:Class". Importing is deferred so that `optim list` stays fast.
+PROBLEMS: dict[str, str] = {
+    "qtt": "problems.qtt:QTTDimensionalProblem",
+}
+
+
+def resolve_problem_class(name: str, source: str = "<config>") -> type[Problem]:
+    """The Problem class for a registered short name or a ``module:Class`` path."""
+    target = PROBLEMS.get(name)
+    if target is None:
+        if ":" not in name:
+            raise ConfigError(
+                f"{source}: problem.name: got '{name}', expected one of {one_of(PROBLEMS)}"
+                f"{did_you_mean(name, PROBLEMS)} or a 'module:Class' path"
+            )
+        target = name
+    module_name, _, class_name = target.partition(":")
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as exc:
+        raise ConfigError(
+            f"{source}: problem.name: got '{name}', module '{module_name}' does not import ({exc})"
+        ) from None
+    cls = getattr(module, class_name, None)
+    if not (isinstance(cls, type) and issubclass(cls, Problem)):
+        raise ConfigError(
+            f"{source}: problem.name: got '{name}', expected '{class_name}' in module '{module_name}' "
+            "to be a subclass of optim.problem.Problem"
+        )
+    return cls
+
+
+def build_problem(loaded: LoadedConfig) -> Problem:
+    """Instantiate the config's problem (validating its section); raise ConfigError on bad input."""
+    section = loaded.config.problem
+    source = str(loaded.path)
+    cls = resolve_problem_class(section.name, source)
+    return cls(
+        section.parameters,
+        bounds=section.variables,
+        objectives=section.objectives,
+        constraints=section.constraints,
+        reference_design=section.reference_design,
+        source=source,
+    )

@@ -1,0 +1,191 @@
+"""The run directory (DESIGN.md §5): ``pareto.csv``, ``history.csv``, ``config.yaml``, ``run.json``.
+
+Every file is written to a temporary name in the same directory and renamed into place, so a
+killed run never leaves a half-written file; ``run.json`` is written last, so a directory without
+it (or with ``status: interrupted``) is recognisably incomplete.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from optim.errors import InputError
+from optim.problem import Problem
+from optim.solvers.base import Result
+
+PARETO_CSV = "pareto.csv"
+HISTORY_CSV = "history.csv"
+CONFIG_YAML = "config.yaml"
+RUN_JSON = "run.json"
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` via a temporary file in the same directory and an atomic rename."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as handle:
+            handle.write(text)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def new_run_directory(root: Path, name: str, explicit: Path | None = None) -> Path:
+    """Create a fresh run directory; never reuse a non-empty one.
+
+    With ``explicit`` (``--out DIR``) that directory is used if it does not exist or is empty;
+    otherwise ``root/name/run-YYYYmmdd-HHMMSS`` with ``-2``, ``-3``… appended if taken.
+    """
+    if explicit is not None:
+        explicit = Path(explicit)
+        if explicit.exists() and (not explicit.is_dir() or any(explicit.iterdir())):
+            raise InputError(
+                f"--out {explicit}: already exists and is not empty; choose a new directory "
+                "(an earlier run is never overwritten)"
+            )
+        explicit.mkdir(parents=True, exist_ok=True)
+        return explicit
+    base = Path(root) / name
+    base.mkdir(parents=True, exist_ok=True)
+    stamp = datetime.now().strftime("run-%Y%m%d-%H%M%S")
+    candidate, k = base / stamp, 1
+    while True:
+        try:
+            candidate.mkdir()
+            return candidate
+        except FileExistsError:
+            k += 1
+            candidate = base / f"{stamp}-{k}"
+
+
+def constraint_column(name: str) -> str:
+    """CSV column of a constraint: ``g_<name>`` (dimensionless, ≤ 0 feasible)."""
+    return f"g_{name}"
+
+
+def pareto_frame(problem: Problem, result: Result) -> pd.DataFrame:
+    """The Pareto set as a table: variables, objectives, constraints (units in the names)."""
+    columns: dict[str, Any] = {}
+    for j, name in enumerate(problem.variable_names):
+        columns[name] = result.X[:, j]
+    for k, name in enumerate(problem.objective_names):
+        columns[name] = result.F[:, k]
+    for k, name in enumerate(problem.constraint_names):
+        columns[constraint_column(name)] = result.G[:, k]
+    frame = pd.DataFrame(columns)
+    if not np.all(np.isfinite(frame.to_numpy(dtype=float))):
+        raise FloatingPointError("refusing to write a non-finite value to pareto.csv")
+    return frame
+
+
+def git_commit() -> str | None:
+    """The commit of the working tree the code runs from, if it is a git checkout."""
+    try:
+        out = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=Path(__file__).resolve().parent, capture_output=True,
+            text=True, timeout=5, check=False,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return out.stdout.strip() or None if out.returncode == 0 else None
+
+
+def versions() -> dict[str, str]:
+    import casadi
+    import moocore
+    import pymoo
+    import scipy
+
+    import optim
+
+    return {
+        "optim": optim.__version__, "python": platform.python_version(), "numpy": np.__version__,
+        "scipy": scipy.__version__, "pymoo": pymoo.__version__, "casadi": casadi.__version__,
+        "moocore": moocore.__version__, "pandas": pd.__version__,
+    }
+
+
+def write_run(
+    run_dir: Path,
+    problem: Problem,
+    result: Result,
+    resolved_config_yaml: str,
+    seed: int | None,
+    started: float,
+    extra: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Write the four files of a run directory; return the run.json content."""
+    io_start = time.perf_counter()
+    atomic_write_text(run_dir / CONFIG_YAML, resolved_config_yaml)
+    atomic_write_text(run_dir / PARETO_CSV, pareto_frame(problem, result).to_csv(index=False))
+    history = pd.DataFrame(result.history)
+    atomic_write_text(run_dir / HISTORY_CSV, history.to_csv(index=False, na_rep=""))
+    io_seconds = time.perf_counter() - io_start
+    info: dict[str, Any] = {
+        "status": "interrupted" if result.partial else ("completed" if result.success else "failed"),
+        "solver_status": result.status,
+        "message": result.message,
+        "success": result.success,
+        "partial": result.partial,
+        "problem": problem.name,
+        "seed": seed,
+        "evaluations": result.n_eval,
+        "generations": result.n_gen,
+        "front_size": int(len(result.X)),
+        "wall_time_s": time.time() - started,
+        "timings_s": {**result.timings_s, "io": io_seconds},
+        "objectives": [{"name": o.name, "sense": o.sense, "unit": o.unit} for o in problem.objectives],
+        "constraints": [constraint_column(c.name) for c in problem.constraints],
+        "modelling_choices": problem.modelling_choices(),
+        **{k: v for k, v in result.extra.items()},
+        "versions": versions(),
+        "git_commit": git_commit(),
+        "command": sys.argv,
+        "finished_at": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+    }
+    if extra:
+        info.update(extra)
+    atomic_write_text(run_dir / RUN_JSON, json.dumps(info, indent=2, default=_json_default) + "\n")
+    return info
+
+
+def _json_default(value: Any) -> Any:
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, Path):
+        return str(value)
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def latest_run(root: Path, name: str) -> Path | None:
+    """The most recent completed run directory under ``root/name`` (by run.json time), if any."""
+    base = Path(root) / name
+    if not base.is_dir():
+        return None
+    runs = []
+    for run_json in base.glob(f"*/{RUN_JSON}"):
+        try:
+            info = json.loads(run_json.read_text(encoding="utf-8"))
+        except (OSError, json.JSONDecodeError):
+            continue
+        if info.get("status") == "completed":
+            runs.append((run_json.stat().st_mtime, run_json.parent))
+    return max(runs)[1] if runs else None

@@ -1,0 +1,295 @@
+"""Six-leg parallel platform: inverse kinematics, statics and the homogenised Jacobian.
+
+Shared by every 6-leg mechanism of the project (the QTT modified Stewart platform, a traditional
+symmetric 6-6 Stewart platform, the GBT sub-reflector positioner).
+
+References
+----------
+.. [QTT] Kazezkhan G., Xu Q., Wang N., Xue F., Wang H. (2023), "Performance Analysis and
+   Optimization of a Modified Stewart Platform for the Qitai Radio Telescope", RAA 23:095022,
+   eq (1)–(8).
+
+Conventions (DESIGN.md §4, §8)
+------------------------------
+- Base points ``B`` (3×6) are in the base frame; platform points ``P`` (3×6) in the platform frame.
+  The pose is the platform centre ``q`` in the base frame and the rotation ``R``; with Euler angles
+  ``R = Rz(α)·Ry(β)·Rx(γ)`` (eq 2 as printed has two misprinted entries).
+- Leg vector ``l_i n_i = q + R P_i − B_i`` (eq 1), ``n_i`` from base joint to platform joint.
+- Leg force ``f_i > 0`` pushes the platform away from the base (compression), ``f_i < 0`` pulls it
+  (tension). The legs balance an external wrench ``w`` on the platform: ``G f + w = 0``.
+- Moments are taken about **one** point, the platform centre ``q``: column i of the static matrix
+  ``G`` (eq 5–6) is ``[n_i; (R P_i) × n_i]``, and the wrench of a payload whose centre of mass sits
+  at ``R c`` from ``q`` is ``[m g; (R c) × m g]``. Eq (17)'s ``q × mg`` mixed with arms about ``q``
+  would combine two reference points (DESIGN.md §8).
+- ``J = Gᵀ`` maps the platform twist (velocity of ``q``, angular velocity ω) to leg rates.
+  Its condition number depends on the length unit because it mixes translations and rotations;
+  the *homogenised* Jacobian divides the rotational columns by a characteristic length ``L``
+  (DESIGN.md §4), which makes the condition number unit-independent.
+
+Every function here works on CasADi symbols (SX/MX) and numbers (DM) alike, so the same formulas
+feed the numeric batch path and the symbolic NLP path (DESIGN.md §3).
+"""
+
+from __future__ import annotations
+
+import itertools
+from typing import Literal
+
+import casadi as ca
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import Field, model_validator
+
+from optim.config import StrictModel
+
+N_LEGS = 6
+
+#: Condition number reported for a pose whose Jacobian is singular or undefined.
+SINGULAR_CONDITION = np.inf
+
+
+def rotation_zyx(alpha: ca.SX, beta: ca.SX, gamma: ca.SX) -> ca.SX:
+    """``R = Rz(α)·Ry(β)·Rx(γ)`` ([QTT] eq 2, with entries (2,3) and (3,2) corrected)."""
+    ca_, sa = ca.cos(alpha), ca.sin(alpha)
+    cb, sb = ca.cos(beta), ca.sin(beta)
+    cg, sg = ca.cos(gamma), ca.sin(gamma)
+    return ca.vertcat(
+        ca.horzcat(ca_ * cb, ca_ * sb * sg - sa * cg, ca_ * sb * cg + sa * sg),
+        ca.horzcat(sa * cb, sa * sb * sg + ca_ * cg, sa * sb * cg - ca_ * sg),
+        ca.horzcat(-sb, cb * sg, cb * cg),
+    )
+
+
+def _cross_columns(a: ca.SX, b: ca.SX) -> ca.SX:
+    """Column-wise cross product of two 3×n matrices."""
+    return ca.vertcat(
+        a[1, :] * b[2, :] - a[2, :] * b[1, :],
+        a[2, :] * b[0, :] - a[0, :] * b[2, :],
+        a[0, :] * b[1, :] - a[1, :] * b[0, :],
+    )
+
+
+def leg_geometry(base_points: ca.SX, platform_points: ca.SX, position: ca.SX, rotation: ca.SX):
+    """Inverse kinematics ([QTT] eq 1).
+
+    Returns
+    -------
+    lengths : 1×6 leg lengths ``l_i``
+    units : 3×6 unit vectors ``n_i`` (base joint → platform joint)
+    arms : 3×6 moment arms ``R P_i`` about the platform centre, in base orientation
+    """
+    arms = rotation @ platform_points
+    legs = ca.repmat(position, 1, N_LEGS) + arms - base_points
+    lengths = ca.sqrt(ca.sum1(legs * legs))
+    units = legs / ca.repmat(lengths, 3, 1)
+    return lengths, units, arms
+
+
+def static_matrix(units: ca.SX, arms: ca.SX) -> ca.SX:
+    """The 6×6 static matrix ``G`` ([QTT] eq 5–6), moments about the platform centre: ``G f = −w``."""
+    return ca.vertcat(units, _cross_columns(arms, units))
+
+
+def homogenised_jacobian(G: ca.SX, characteristic_length: ca.SX) -> ca.SX:
+    """``J_h = Gᵀ`` with its rotational columns divided by the characteristic length (DESIGN.md §4).
+
+    ``J_h`` maps ``(v, L·ω)`` to leg rates, so all its entries are dimensionless.
+    """
+    J = G.T
+    return ca.horzcat(J[:, 0:3], J[:, 3:6] / characteristic_length)
+
+
+def balancing_leg_forces(G: ca.SX, wrench: ca.SX) -> ca.SX:
+    """Leg forces holding an external wrench (columns of ``wrench``, about the platform centre).
+
+    Solves ``G f + w = 0`` ([QTT] eq 7, with the sign of an equilibrium): ``f > 0`` compression.
+    """
+    return -ca.solve(G, wrench)
+
+
+def gravity_direction(elevation: ca.SX) -> ca.SX:
+    """Unit vector of gravity in the base frame at elevation ``φ`` (rad), 90° = zenith.
+
+    ``ĝ_B(φ) = −(cos φ·x̂_B + sin φ·ẑ_B)``: at zenith gravity points along −z_B (base near
+    horizontal, the steep legs 1–4 carry the load), at the horizon along −x_B, the axis
+    perpendicular to the elevation axis y_B (the nearly horizontal legs 5–6 carry it).
+    This is the direction [QTT] §3 describes; eq (8)'s ``T_φ·[0, 0, g]`` would put gravity along
+    x_B at zenith (DESIGN.md §8). The sign of the x component is the one for which the published
+    figures (Fig 8: −18.9 … 15.8 kN, two legs changing force direction) are reproduced.
+    """
+    return ca.vertcat(-ca.cos(elevation), 0, -ca.sin(elevation))
+
+
+def gravity_wrench_basis(mass: ca.SX, gravity: ca.SX, com_arm: ca.SX) -> ca.SX:
+    """6×2 matrix ``[w_cos, w_sin]``: the payload's wrench at elevation φ is ``w_cos cos φ + w_sin sin φ``.
+
+    Gravity is linear in (cos φ, sin φ) (:func:`gravity_direction`), so each leg force is
+    ``a cos φ + b sin φ`` and its extremes over an elevation interval are exact (DESIGN.md §3).
+    ``com_arm`` is the centre of mass relative to the platform centre, in base orientation.
+    """
+    force_cos = ca.vertcat(-mass * gravity, 0, 0)
+    force_sin = ca.vertcat(0, 0, -mass * gravity)
+    return ca.horzcat(
+        ca.vertcat(force_cos, ca.cross(com_arm, force_cos)),
+        ca.vertcat(force_sin, ca.cross(com_arm, force_sin)),
+    )
+
+
+def platform_function() -> ca.Function:
+    """Generic statics of a 6-leg platform at one pose, as a CasADi function.
+
+    Inputs ``B`` (3×6), ``P`` (3×6), ``q`` (3), ``R`` (3×3), ``L`` (characteristic length),
+    ``w`` (6×k wrenches about the platform centre). Outputs leg lengths (6), ``G`` (6×6),
+    homogenised ``J_h`` (6×6) and the leg forces balancing each wrench (6×k).
+    """
+    B = ca.SX.sym("B", 3, N_LEGS)
+    P = ca.SX.sym("P", 3, N_LEGS)
+    q = ca.SX.sym("q", 3)
+    R = ca.SX.sym("R", 3, 3)
+    L = ca.SX.sym("L")
+    w = ca.SX.sym("w", 6, 1)
+    lengths, units, arms = leg_geometry(B, P, q, R)
+    G = static_matrix(units, arms)
+    return ca.Function(
+        "platform_statics",
+        [B, P, q, R, L, w],
+        [lengths.T, G, homogenised_jacobian(G, L), balancing_leg_forces(G, w)],
+        ["B", "P", "q", "R", "L", "w"],
+        ["lengths", "G", "J_h", "forces"],
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# numpy aggregates over (design, pose) batches
+
+
+def condition_numbers(jacobians: NDArray[np.float64]) -> NDArray[np.float64]:
+    """2-norm condition numbers of a stack of square matrices (…, n, n); ``inf`` where singular.
+
+    A matrix with non-finite entries (degenerate geometry) or σ_min ≤ 1e-12·σ_max counts as
+    singular: its condition number is reported as ``inf`` rather than NaN or a rounding artefact.
+    """
+    shape = jacobians.shape[:-2]
+    flat = jacobians.reshape(-1, *jacobians.shape[-2:])
+    out = np.full(flat.shape[0], SINGULAR_CONDITION)
+    finite = np.all(np.isfinite(flat), axis=(1, 2))
+    if np.any(finite):
+        sv = np.linalg.svd(flat[finite], compute_uv=False)
+        ok = sv[:, -1] > 1e-12 * sv[:, 0]
+        values = np.full(sv.shape[0], SINGULAR_CONDITION)
+        values[ok] = sv[ok, 0] / sv[ok, -1]
+        out[finite] = values
+    return out.reshape(shape)
+
+
+def max_abs_sinusoid(
+    a: NDArray[np.float64], b: NDArray[np.float64], lower: float, upper: float
+) -> NDArray[np.float64]:
+    """Exact ``max |a cos φ + b sin φ|`` over ``φ ∈ [lower, upper]`` (rad), elementwise.
+
+    ``a cos φ + b sin φ = A cos(φ − θ)`` with ``A = hypot(a, b)``, ``θ = atan2(b, a)``; the maximum
+    of its modulus is ``A`` if some ``θ + kπ`` lies in the interval, else at an end point.
+    """
+    if not upper >= lower:
+        raise ValueError(f"elevation interval [{lower}, {upper}] is empty")
+    at_ends = np.maximum(
+        np.abs(a * np.cos(lower) + b * np.sin(lower)), np.abs(a * np.cos(upper) + b * np.sin(upper))
+    )
+    amplitude = np.hypot(a, b)
+    theta = np.arctan2(b, a)
+    k = np.ceil((lower - theta) / np.pi)
+    interior = theta + k * np.pi <= upper
+    return np.where(interior, amplitude, at_ends)
+
+
+# ---------------------------------------------------------------------------------------------
+# workspace sampling
+
+
+class PlatformWorkspace(StrictModel):
+    """The required workspace about the zero pose, and how it is sampled.
+
+    Ranges are offsets from the zero pose; a range with equal ends is held fixed. ``corners`` takes
+    every corner of the box spanned by the ranges that are not fixed (2^k poses) and, with
+    ``include_centre``, the centre; ``grid`` takes ``points_per_axis`` values along each such axis.
+    """
+
+    x_mm: tuple[float, float] = (-300.0, 300.0)
+    y_mm: tuple[float, float] = (-300.0, 300.0)
+    z_mm: tuple[float, float] = (-300.0, 300.0)
+    rot_z_deg: tuple[float, float] = Field(default=(0.0, 0.0), description="α, about z (Euler angle 1)")
+    rot_y_deg: tuple[float, float] = Field(default=(-5.0, 5.0), description="β, about y (Euler angle 2)")
+    rot_x_deg: tuple[float, float] = Field(default=(-5.0, 5.0), description="γ, about x (Euler angle 3)")
+    sampling: Literal["corners", "grid"] = "corners"
+    points_per_axis: int = Field(default=3, ge=2, le=15)
+    include_centre: bool = True
+
+    @model_validator(mode="after")
+    def _ordered(self) -> PlatformWorkspace:
+        for name in ("x_mm", "y_mm", "z_mm", "rot_z_deg", "rot_y_deg", "rot_x_deg"):
+            lower, upper = getattr(self, name)
+            if lower > upper:
+                raise ValueError(f"{name} is [{lower:g}, {upper:g}]; expected lower ≤ upper")
+        return self
+
+    def poses(self) -> NDArray[np.float64]:
+        """(M, 6) poses ``[x, y, z, α, β, γ]`` in SI (m, rad), offsets from the zero pose."""
+        ranges = [
+            (np.array(self.x_mm) * 1e-3),
+            (np.array(self.y_mm) * 1e-3),
+            (np.array(self.z_mm) * 1e-3),
+            np.deg2rad(self.rot_z_deg),
+            np.deg2rad(self.rot_y_deg),
+            np.deg2rad(self.rot_x_deg),
+        ]
+        axes = []
+        for lower, upper in ranges:
+            if lower == upper:
+                axes.append(np.array([lower]))
+            elif self.sampling == "corners":
+                axes.append(np.array([lower, upper]))
+            else:
+                axes.append(np.linspace(lower, upper, self.points_per_axis))
+        poses = np.array(list(itertools.product(*axes)), dtype=float)
+        if self.include_centre:
+            centre = np.array([(lo + hi) / 2 for lo, hi in ranges])
+            if not np.any(np.all(np.isclose(poses, centre, atol=1e-15), axis=1)):
+                poses = np.vstack([centre, poses])
+        return poses
+
+
+# ---------------------------------------------------------------------------------------------
+# a traditional Stewart platform, for comparisons ([QTT] §6)
+
+
+def symmetric_stewart_points(
+    base_radius: float,
+    platform_radius: float,
+    base_separation_deg: float,
+    platform_separation_deg: float,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Joint points of a traditional symmetric 6-6 Stewart platform (3×6 each, platform frame z = 0).
+
+    Base joints come in three pairs centred on 0°, 120°, 240°, each pair ``base_separation_deg``
+    apart; platform joints in three pairs centred on 60°, 180°, 300°. Leg i joins base joint i to
+    the nearest platform joint of the neighbouring pair, giving the usual zig-zag legs. The
+    platform sits at height h above the base (the pose's z), so the geometry is 3-fold symmetric
+    about z and mirror-symmetric about the x–z plane.
+    """
+    half_b = np.deg2rad(base_separation_deg) / 2
+    half_p = np.deg2rad(platform_separation_deg) / 2
+    base_angles, platform_angles = [], []
+    for k in range(3):
+        centre_b = np.deg2rad(120.0 * k)
+        base_angles += [centre_b - half_b, centre_b + half_b]
+        # leg 2k joins the platform pair centred at centre_b − 60°, leg 2k+1 the pair at +60°
+        platform_angles += [centre_b - np.deg2rad(60.0) + half_p, centre_b + np.deg2rad(60.0) - half_p]
+    base_angles_a = np.array(base_angles)
+    platform_angles_a = np.array(platform_angles)
+    B = np.vstack([base_radius * np.cos(base_angles_a), base_radius * np.sin(base_angles_a), np.zeros(6)])
+    P = np.vstack([
+        platform_radius * np.cos(platform_angles_a),
+        platform_radius * np.sin(platform_angles_a),
+        np.zeros(6),
+    ])
+    return B, P

@@ -1,0 +1,357 @@
+"""QTT sub-reflector modified Stewart platform: dimensional design for leg force and conditioning.
+
+Kazezkhan G., Xu Q., Wang N., Xue F., Wang H. (2023), "Performance Analysis and Optimization of a
+Modified Stewart Platform for the Qitai Radio Telescope", Research in Astronomy and Astrophysics
+23:095022 — §3 (the mechanism), §4.1 (statics, eq 3–8), §5.1 (design variables, attachment points,
+objectives eq 17–18, Tables 1–3).
+
+The modified platform has four steep legs (1–4) from a base ring at z = 0 and two nearly
+horizontal legs (5–6) from a second base ring at height h_B, so that the load is shared at every
+elevation from 5° to 88° (§3). The paper's optimum (Table 3) is carried by ``configs/qtt.yaml`` as
+the reference design.
+
+Reproduced numbers (tests/test_qtt.py): Table 3's leg forces at the zero pose over 5°–88° range
+from −18.86 to 14.98 kN against the paper's −18.9 to 15.8 kN (Fig 8, §6); f1 = f2, f3 = f4,
+f5 = f6; legs 5–6 alone change force direction; at zenith legs 1–4 carry 10.1 and 13.5 kN
+(G/3 = 13.1 kN), at the horizon legs 5–6 carry 19.1 kN (G/2 = 19.6 kN).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from functools import cached_property
+
+import casadi as ca
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import Field, model_validator
+
+from optim.batch import BatchFunction, expand_pairs, reshape_pairs
+from optim.config import StrictModel
+from optim.errors import ConfigError
+from optim.problem import Constraint, Objective, Problem, Variable
+from problems.platform import (
+    PlatformWorkspace,
+    balancing_leg_forces,
+    condition_numbers,
+    gravity_wrench_basis,
+    homogenised_jacobian,
+    leg_geometry,
+    max_abs_sinusoid,
+    rotation_zyx,
+    static_matrix,
+)
+
+MM = 1e-3  # m per mm
+KN = 1e-3  # kN per N
+
+#: design variables in the order of the CasADi function's input ``x`` (paper §5.1, Table 2)
+VARIABLES = (
+    Variable("r_B1_mm", 1555.0, 3000.0, "mm", "radius of the lower base ring (joints B1–B4)", "r_B1"),
+    Variable("r_B2_mm", 1555.0, 3000.0, "mm", "radius of the upper base ring (joints B5–B6)", "r_B2"),
+    Variable("h_B_mm", 0.0, 3000.0, "mm", "height of joints B5–B6 above the base plane", "h_B"),
+    Variable("h_PB_mm", 1000.0, 3000.0, "mm", "height of the mobile platform above the base (zero pose)",
+             "h_PB"),
+    Variable("alpha_1_deg", 5.0, 90.0, "deg", "angle of B1/B2 from the x axis", "α1"),
+    Variable("alpha_2_deg", 5.0, 90.0, "deg", "angle of B3/B4 from the −x axis", "α2"),
+    Variable("alpha_3_deg", 5.0, 90.0, "deg", "angle of B5/B6 from the x axis", "α3"),
+    Variable("alpha_4_deg", 5.0, 90.0, "deg", "angle of P1/P2 from the x axis", "α4"),
+    Variable("alpha_5_deg", 5.0, 90.0, "deg", "angle of P3/P4 from the −x axis", "α5"),
+    Variable("alpha_6_deg", 5.0, 90.0, "deg", "angle of P5/P6 from the −x axis", "α6"),
+)
+VARIABLE_NAMES = tuple(v.name for v in VARIABLES)
+
+#: Table 3 of the paper (the published NSGA-II optimum)
+TABLE_3_DESIGN = {
+    "r_B1_mm": 2709.15, "r_B2_mm": 2885.22, "h_B_mm": 1280.37, "h_PB_mm": 2038.96,
+    "alpha_1_deg": 5.0, "alpha_2_deg": 37.4, "alpha_3_deg": 59.1,
+    "alpha_4_deg": 39.0, "alpha_5_deg": 58.6, "alpha_6_deg": 63.6,
+}
+
+
+class QTTParameters(StrictModel):
+    """Fixed parameters of the QTT dimensional problem (``problem.parameters``)."""
+
+    r_P_mm: float = Field(default=1555.0, gt=0, description="mobile platform radius, fixed by the antenna (§5.1)")
+    payload_mass_kg: float = Field(default=4000.0, gt=0, description="sub-reflector mass (Table 1)")
+    gravity_m_s2: float = Field(default=9.8, gt=0, description="g as in eq (17)")
+    centre_of_mass_mm: tuple[float, float, float] = Field(
+        default=(0.0, 0.0, 0.0),
+        description="payload centre of mass in the platform frame; the paper puts it at the centre",
+    )
+    elevation_deg: tuple[float, float] = Field(default=(5.0, 88.0), description="elevation range, 90° = zenith")
+    workspace: PlatformWorkspace = Field(default_factory=PlatformWorkspace)
+    characteristic_length_mm: float | None = Field(
+        default=None, gt=0, description="length homogenising the Jacobian; default r_P"
+    )
+    leg_length_ratio: tuple[float, float] = Field(
+        default=(2.0 / 3.0, 4.0 / 3.0), description="allowed leg length over its zero-pose length (§5.1.1)"
+    )
+    condition_number_limit: float = Field(
+        default=1.0e3, gt=1, description="worst homogenised condition number above which a design is rejected"
+    )
+
+    @model_validator(mode="after")
+    def _consistent(self) -> QTTParameters:
+        lo, hi = self.elevation_deg
+        if not (-90.0 <= lo <= hi <= 180.0):
+            raise ValueError(f"elevation_deg is [{lo:g}, {hi:g}]; expected lower ≤ upper within [-90, 180]")
+        if hi - lo >= 180.0:
+            raise ValueError("elevation_deg spans 180° or more; expected a narrower elevation range")
+        rmin, rmax = self.leg_length_ratio
+        if not (0 < rmin < 1 < rmax):
+            raise ValueError(f"leg_length_ratio is [{rmin:g}, {rmax:g}]; expected 0 < lower < 1 < upper")
+        return self
+
+
+def attachment_points(x: ca.SX, r_P: ca.SX) -> tuple[ca.SX, ca.SX]:
+    """Base points B (base frame) and platform points P (platform frame), [QTT] §5.1.
+
+    ``x = [r_B1, r_B2, h_B, h_PB, α1 … α6]`` in m and rad. B6 is taken as the mirror image of B5,
+    ``[r_B2 cos α3, r_B2 sin α3, h_B]``: the printed ``sin(−α3)`` would put B6 on B5 (DESIGN.md §8).
+    """
+    r_B1, r_B2, h_B = x[0], x[1], x[2]
+    a1, a2, a3, a4, a5, a6 = (x[k] for k in range(4, 10))
+    B = ca.horzcat(
+        ca.vertcat(r_B1 * ca.cos(a1), r_B1 * ca.sin(a1), 0),
+        ca.vertcat(r_B1 * ca.cos(a1), -r_B1 * ca.sin(a1), 0),
+        ca.vertcat(-r_B1 * ca.cos(a2), -r_B1 * ca.sin(a2), 0),
+        ca.vertcat(-r_B1 * ca.cos(a2), r_B1 * ca.sin(a2), 0),
+        ca.vertcat(r_B2 * ca.cos(a3), -r_B2 * ca.sin(a3), h_B),
+        ca.vertcat(r_B2 * ca.cos(a3), r_B2 * ca.sin(a3), h_B),
+    )
+    P = ca.horzcat(
+        ca.vertcat(r_P * ca.cos(a4), r_P * ca.sin(a4), 0),
+        ca.vertcat(r_P * ca.cos(a4), -r_P * ca.sin(a4), 0),
+        ca.vertcat(-r_P * ca.cos(a5), -r_P * ca.sin(a5), 0),
+        ca.vertcat(-r_P * ca.cos(a5), r_P * ca.sin(a5), 0),
+        ca.vertcat(-r_P * ca.cos(a6), -r_P * ca.sin(a6), 0),
+        ca.vertcat(-r_P * ca.cos(a6), r_P * ca.sin(a6), 0),
+    )
+    return B, P
+
+
+def design_pose_function() -> ca.Function:
+    """The QTT model of one design at one pose — the single source of its formulas (DESIGN.md §3).
+
+    Inputs (SI): ``x`` (10: r_B1, r_B2, h_B, h_PB [m], α1…α6 [rad]); ``pose`` (6: offsets x, y, z [m]
+    from the zero pose and Euler angles α, β, γ [rad], R = Rz·Ry·Rx); ``p`` (7: r_P [m],
+    characteristic length [m], mass [kg], g [m/s²], centre of mass in the platform frame [m]).
+
+    Outputs: ``length_ratio`` (6) leg length over its zero-pose length; ``forces`` (6×2) leg
+    forces [N] per unit cos φ and sin φ, so that f(φ) = forces[:,0] cos φ + forces[:,1] sin φ;
+    ``J_h`` (6×6) the homogenised Jacobian.
+    """
+    x = ca.SX.sym("x", 10)
+    pose = ca.SX.sym("pose", 6)
+    p = ca.SX.sym("p", 7)
+    r_P, length, mass, gravity, com = p[0], p[1], p[2], p[3], p[4:7]
+    B, P = attachment_points(x, r_P)
+    zero_position = ca.vertcat(0, 0, x[3])
+    lengths_0, _, _ = leg_geometry(B, P, zero_position, ca.SX.eye(3))
+    R = rotation_zyx(pose[3], pose[4], pose[5])
+    lengths, units, arms = leg_geometry(B, P, zero_position + pose[0:3], R)
+    G = static_matrix(units, arms)
+    forces = balancing_leg_forces(G, gravity_wrench_basis(mass, gravity, R @ com))
+    return ca.Function(
+        "qtt_design_pose",
+        [x, pose, p],
+        [(lengths / lengths_0).T, forces, homogenised_jacobian(G, length)],
+        ["x", "pose", "p"],
+        ["length_ratio", "forces", "J_h"],
+    )
+
+
+class QTTDimensionalProblem(Problem):
+    """Dimensional synthesis of the QTT modified Stewart platform ([QTT] §5.1).
+
+    Variables (Table 2; Table 2's header ``r_PB`` is h_PB, its lower limit "r_P" is 1555 mm)
+
+    ============  ======  ====  ===============
+    name          symbol  unit  bounds
+    ============  ======  ====  ===============
+    r_B1_mm       r_B1    mm    [1555, 3000]
+    r_B2_mm       r_B2    mm    [1555, 3000]
+    h_B_mm        h_B     mm    [0, 3000]
+    h_PB_mm       h_PB    mm    [1000, 3000]
+    alpha_i_deg   α_i     deg   [5, 90], i = 1…6
+    ============  ======  ====  ===============
+
+    Objectives (both minimised)
+
+    - ``max_leg_force_kN``: the largest |f_i| over the sampled workspace (Table 1) and the
+      elevation range 5°–88°, exact in elevation (eq 17 with one moment reference point);
+    - ``max_condition_number``: the worst 2-norm condition number of the homogenised Jacobian over
+      the sampled workspace (eq 18; characteristic length r_P unless configured).
+
+    Constraints (``g ≤ 0`` feasible)
+
+    - ``leg_length_min`` / ``leg_length_max``: every leg within [2/3, 4/3] of its zero-pose length
+      over the workspace: ``g = 1 − (l/l0)/(2/3)``, ``g = (l/l0)/(4/3) − 1``;
+    - ``conditioning``: the worst condition number below ``condition_number_limit``,
+      ``g = log10(κ/κ_limit)``; a singular or degenerate design gets a large finite violation;
+    - the orderings of eq (18), each switchable: ``r_B1_le_r_B2`` (on), ``h_B_le_h_PB`` (on),
+      ``alpha_4_le_alpha_3`` (on), ``r_B2_le_r_P`` (off: it contradicts Table 2's lower limits and
+      Table 3), ``alpha_6_le_alpha_5`` (off: Table 3 breaks it, 63.6° > 58.6°); ``g = lhs/rhs − 1``.
+
+    Reference design: Table 3, r_B1 = 2709.15, r_B2 = 2885.22, h_B = 1280.37, h_PB = 2038.96 mm,
+    α = (5, 37.4, 59.1, 39.0, 58.6, 63.6)°; its leg forces span −18.9 … 15.8 kN (Fig 8).
+    """
+
+    name = "qtt"
+    title = "QTT sub-reflector modified Stewart platform: max leg force vs condition number (RAA 23:095022 §5.1)"
+    Parameters = QTTParameters
+    variable_specs = VARIABLES
+    objective_specs = (
+        Objective("max_leg_force_kN", "min", "kN",
+                  "largest absolute leg force over the workspace and elevation range"),
+        Objective("max_condition_number", "min", "1",
+                  "worst 2-norm condition number of the homogenised Jacobian over the workspace"),
+    )
+    constraint_specs = (
+        Constraint("leg_length_min", "every leg at least leg_length_ratio[0] of its zero-pose length"),
+        Constraint("leg_length_max", "every leg at most leg_length_ratio[1] of its zero-pose length"),
+        Constraint("conditioning", "worst condition number below condition_number_limit (non-singular)"),
+        Constraint("r_B1_le_r_B2", "r_B1 ≤ r_B2 (eq 18)"),
+        Constraint("h_B_le_h_PB", "h_B ≤ h_PB (eq 18)"),
+        Constraint("alpha_4_le_alpha_3", "α4 ≤ α3 (eq 18)"),
+        Constraint("r_B2_le_r_P", "r_B2 ≤ r_P (eq 18; contradicts Table 2 and Table 3)", enabled=False),
+        Constraint("alpha_6_le_alpha_5", "α6 ≤ α5 (eq 18; Table 3 breaks it)", enabled=False),
+    )
+
+    parameters: QTTParameters
+
+    def _validate_setup(self) -> None:
+        if len(self.poses) == 0:  # pragma: no cover - a box always has a corner
+            raise ConfigError(f"{self.source}: problem.parameters.workspace: no poses sampled")
+
+    # -- model -------------------------------------------------------------------------------
+
+    @cached_property
+    def point_function(self) -> ca.Function:
+        """The CasADi model of one design at one pose (see :func:`design_pose_function`)."""
+        return design_pose_function()
+
+    @cached_property
+    def _batch(self) -> BatchFunction:
+        return BatchFunction(self.point_function)
+
+    @cached_property
+    def poses(self) -> NDArray[np.float64]:
+        """Sampled workspace poses (M, 6), SI."""
+        return self.parameters.workspace.poses()
+
+    @property
+    def characteristic_length_m(self) -> float:
+        par = self.parameters
+        return (par.characteristic_length_mm or par.r_P_mm) * MM
+
+    @property
+    def parameter_vector(self) -> NDArray[np.float64]:
+        """The function's ``p`` input (SI)."""
+        par = self.parameters
+        return np.array([
+            par.r_P_mm * MM, self.characteristic_length_m, par.payload_mass_kg, par.gravity_m_s2,
+            *(np.array(par.centre_of_mass_mm) * MM),
+        ])
+
+    @staticmethod
+    def design_vector_si(X: Mapping[str, NDArray[np.float64]]) -> NDArray[np.float64]:
+        """(n, 10) design matrix in SI (m, rad) from named columns in mm and deg."""
+        return np.column_stack(
+            [np.asarray(X[n], dtype=float) * MM for n in VARIABLE_NAMES[:4]]
+            + [np.deg2rad(np.asarray(X[n], dtype=float)) for n in VARIABLE_NAMES[4:]]
+        )
+
+    def evaluate_poses(
+        self, X: Mapping[str, NDArray[np.float64]], poses: NDArray[np.float64] | None = None
+    ) -> dict[str, NDArray[np.float64]]:
+        """Raw model outputs over designs × poses: arrays shaped (n, M, …)."""
+        poses = self.poses if poses is None else poses
+        designs = self.design_vector_si(X)
+        pair_x, pair_pose = expand_pairs(designs, poses)
+        ratio, forces, jac = self._batch(pair_x, pair_pose, self.parameter_vector)
+        n = designs.shape[0]
+        return {
+            "length_ratio": reshape_pairs(ratio[:, :, 0], n),
+            "force_cos_N": reshape_pairs(forces[:, :, 0], n),
+            "force_sin_N": reshape_pairs(forces[:, :, 1], n),
+            "jacobian_h": reshape_pairs(jac, n),
+        }
+
+    def _evaluate(self, X):
+        par = self.parameters
+        raw = self.evaluate_poses(X)
+        lo, hi = np.deg2rad(par.elevation_deg)
+        peak = max_abs_sinusoid(raw["force_cos_N"], raw["force_sin_N"], lo, hi)  # (n, M, 6)
+        kappa = condition_numbers(raw["jacobian_h"])  # (n, M)
+        singular = ~np.all(np.isfinite(kappa), axis=1)
+        worst_kappa = np.where(singular, np.inf, np.max(kappa, axis=1))
+        max_force = np.where(singular, np.nan, np.max(peak, axis=(1, 2)) * KN)
+        ratio = raw["length_ratio"]
+        rmin, rmax = par.leg_length_ratio
+        with np.errstate(invalid="ignore", divide="ignore"):
+            objectives = {"max_leg_force_kN": max_force, "max_condition_number": worst_kappa}
+            objectives["max_condition_number"] = np.where(singular, np.nan, worst_kappa)
+            constraints = {
+                "leg_length_min": np.max(1.0 - ratio / rmin, axis=(1, 2)),
+                "leg_length_max": np.max(ratio / rmax - 1.0, axis=(1, 2)),
+                "conditioning": np.log10(worst_kappa / par.condition_number_limit),
+                "r_B1_le_r_B2": X["r_B1_mm"] / X["r_B2_mm"] - 1.0,
+                "h_B_le_h_PB": X["h_B_mm"] / X["h_PB_mm"] - 1.0,
+                "alpha_4_le_alpha_3": X["alpha_4_deg"] / X["alpha_3_deg"] - 1.0,
+                "r_B2_le_r_P": X["r_B2_mm"] / par.r_P_mm - 1.0,
+                "alpha_6_le_alpha_5": X["alpha_6_deg"] / X["alpha_5_deg"] - 1.0,
+            }
+        return objectives, constraints
+
+    # -- analysis ----------------------------------------------------------------------------
+
+    def leg_forces_vs_elevation(
+        self, design: Mapping[str, float], elevations_deg: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """Leg forces [kN] at the zero pose, shape (len(elevations), 6); f > 0 compression."""
+        X = {k: np.array([v]) for k, v in design.items()}
+        raw = self.evaluate_poses(X, np.zeros((1, 6)))
+        phi = np.deg2rad(np.asarray(elevations_deg, dtype=float))[:, None]
+        return (raw["force_cos_N"][0, 0] * np.cos(phi) + raw["force_sin_N"][0, 0] * np.sin(phi)) * KN
+
+    def modelling_choices(self) -> dict[str, object]:
+        par = self.parameters
+        return {
+            "gravity_direction_base_frame": "-(cos(elevation) x_B + sin(elevation) z_B); 90 deg = zenith",
+            "moment_reference_point": "platform centre q; payload centre of mass at R*centre_of_mass_mm",
+            "leg_force_sign": "positive = compression (leg pushes the platform)",
+            "characteristic_length_mm": self.characteristic_length_m / MM,
+            "workspace_sampling": par.workspace.sampling,
+            "workspace_poses": int(len(self.poses)),
+            "elevation_deg": list(par.elevation_deg),
+            "elevation_treatment": "exact maximum of a*cos(phi)+b*sin(phi) over the interval",
+            "rotation_convention": "R = Rz(alpha) Ry(beta) Rx(gamma)",
+            "b6_reading": "B6 = [r_B2 cos a3, r_B2 sin a3, h_B] (mirror of B5)",
+        }
+
+    def analyze(self, design: Mapping[str, float], out_dir) -> dict[str, str]:
+        """Leg forces against elevation at the zero pose (Fig 8 of [QTT]): a CSV and a figure."""
+        from pathlib import Path
+
+        import pandas as pd
+
+        from optim.plotting import line_figure
+        from optim.results import atomic_write_text
+
+        out_dir = Path(out_dir)
+        elevations = np.arange(5.0, 88.0 + 0.5, 1.0)
+        forces = self.leg_forces_vs_elevation(design, elevations)
+        frame = pd.DataFrame({"elevation_deg": elevations,
+                              **{f"f{i + 1}_kN": forces[:, i] for i in range(6)}})
+        atomic_write_text(out_dir / "leg_forces.csv", frame.to_csv(index=False))
+        line_figure(
+            out_dir / "leg_forces.png", elevations, forces, [f"leg {i + 1}" for i in range(6)],
+            xlabel="elevation φ [deg] (90° = zenith)", ylabel="leg force [kN] (+ compression)",
+            title=f"Leg forces at the zero pose, {forces.min():.2f} … {forces.max():.2f} kN",
+        )
+        return {
+            str(out_dir / "leg_forces.csv"): "elevation_deg, f1_kN … f6_kN at the zero pose, 5°…88° in 1° steps",
+            str(out_dir / "leg_forces.png"): "the same as a figure (compare RAA 23:095022 Fig 8b)",
+        }
