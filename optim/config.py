@@ -31,9 +31,9 @@ from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from optim.errors import ConfigError, did_you_mean
+from optim.errors import ConfigError, did_you_mean, one_of
 
 
 class StrictModel(BaseModel):
@@ -42,7 +42,15 @@ class StrictModel(BaseModel):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
 
 
-Bounds = tuple[float, float]
+def _check_bounds(value: tuple[float, float]) -> tuple[float, float]:
+    lower, upper = value
+    if not lower < upper:
+        raise ValueError("expected [lower, upper] with lower < upper")
+    return value
+
+
+#: variable bounds ``[lower, upper]``, strictly increasing
+Bounds = Annotated[tuple[float, float], AfterValidator(_check_bounds)]
 
 
 class ProblemSection(StrictModel):
@@ -54,16 +62,6 @@ class ProblemSection(StrictModel):
     objectives: list[str] | None = None
     constraints: dict[str, bool] = Field(default_factory=dict)
     reference_design: dict[str, float] | None = None
-
-    @field_validator("variables")
-    @classmethod
-    def _bounds_ordered(cls, value: dict[str, Bounds]) -> dict[str, Bounds]:
-        for name, (lower, upper) in value.items():
-            if not lower < upper:
-                raise ValueError(
-                    f"bounds of '{name}' are [{lower:g}, {upper:g}]; expected [lower, upper] with lower < upper"
-                )
-        return value
 
     @field_validator("objectives")
     @classmethod
@@ -250,7 +248,7 @@ def describe_validation_error(
     loc = tuple(first["loc"])
     loc_in_model = _strip_union_tags(model, loc)
     keypath = ".".join(str(p) for p in (*prefix, *loc_in_model)) or "(top level)"
-    source = _source_of(keypath, path, overrides or [])
+    source = source_of(keypath, path, overrides or [])
     kind = first["type"]
     if kind == "extra_forbidden":
         allowed = _allowed_keys(model, loc_in_model[:-1])
@@ -259,13 +257,21 @@ def describe_validation_error(
             what += f" (expected one of: {', '.join(sorted(allowed))})"
     elif kind == "missing":
         what = "missing required key"
+    elif kind == "union_tag_invalid":
+        ctx = first.get("ctx", {})
+        keypath += f".{ctx.get('discriminator', 'name').strip(chr(39))}"
+        tags = [t.strip(" '") for t in str(ctx.get("expected_tags", "")).split(",")]
+        what = f"got {_short(ctx.get('tag'))}, expected one of {one_of(tags)}{did_you_mean(str(ctx.get('tag')), tags)}"
+    elif isinstance(first.get("input"), dict):
+        what = _expected(first["msg"])  # a whole-section check: the section itself is the value
     else:
         what = f"got {_short(first.get('input'))}, {_expected(first['msg'])}"
     more = f" (and {len(errors) - 1} more error{'s' if len(errors) > 2 else ''})" if len(errors) > 1 else ""
     return f"{source}: {keypath}: {what}{more}"
 
 
-def _source_of(keypath: str, path: Path | str, overrides: list[str]) -> str:
+def source_of(keypath: str, path: Path | str, overrides: list[str]) -> str:
+    """The ``--set`` argument that supplied ``keypath`` (or a parent or child of it), else the file."""
     for item in reversed(overrides):
         key = item.split("=", 1)[0].strip()
         if keypath == key or keypath.startswith(key + ".") or key.startswith(keypath + "."):
@@ -279,6 +285,7 @@ def _expected(msg: str) -> str:
     msg = re.sub(r"^Input should be ", "expected ", msg)
     msg = msg.replace("Input should be ", "expected ")
     msg = msg.replace("finite number", "finite number (not NaN or inf)")
+    msg = re.sub(r"^expected (greater|less) than", r"expected a number \1 than", msg)
     return msg[0].lower() + msg[1:] if msg else msg
 
 

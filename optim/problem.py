@@ -174,7 +174,7 @@ class Problem(ABC):
 
     # -- hooks -------------------------------------------------------------------------------
 
-    def _validate_setup(self) -> None:
+    def _validate_setup(self) -> None:  # noqa: B027 - an optional hook, not abstract
         """Problem-specific checks of parameters against each other (raise ConfigError)."""
 
     @abstractmethod

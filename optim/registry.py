@@ -5,6 +5,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING
 
+from optim.config import source_of
 from optim.errors import ConfigError, did_you_mean, one_of
 from optim.problem import Problem
 
@@ -23,8 +24,8 @@ def resolve_problem_class(name: str, source: str = "<config>") -> type[Problem]:
     if target is None:
         if ":" not in name:
             raise ConfigError(
-                f"{source}: problem.name: got '{name}', expected one of {one_of(PROBLEMS)}"
-                f"{did_you_mean(name, PROBLEMS)} or a 'module:Class' path"
+                f"{source}: problem.name: got '{name}', expected one of {one_of(PROBLEMS)} or a "
+                f"'module:Class' path{did_you_mean(name, PROBLEMS)}"
             )
         target = name
     module_name, _, class_name = target.partition(":")
@@ -47,12 +48,22 @@ def build_problem(loaded: LoadedConfig) -> Problem:
     """Instantiate the config's problem (validating its section); raise ConfigError on bad input."""
     section = loaded.config.problem
     source = str(loaded.path)
-    cls = resolve_problem_class(section.name, source)
-    return cls(
-        section.parameters,
-        bounds=section.variables,
-        objectives=section.objectives,
-        constraints=section.constraints,
-        reference_design=section.reference_design,
-        source=source,
-    )
+    try:
+        cls = resolve_problem_class(section.name, source)
+        return cls(
+            section.parameters,
+            bounds=section.variables,
+            objectives=section.objectives,
+            constraints=section.constraints,
+            reference_design=section.reference_design,
+            source=source,
+        )
+    except ConfigError as exc:
+        # name the --set argument, not the file, when an override supplied the offending value
+        prefix = f"{source}: "
+        if loaded.overrides and exc.message.startswith(prefix):
+            keypath = exc.message[len(prefix):].split(":", 1)[0]
+            origin = source_of(keypath, source, loaded.overrides)
+            if origin != source:
+                raise ConfigError(origin + exc.message[len(source):]) from None
+        raise
