@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import signal
 import sys
 import time
@@ -37,14 +38,22 @@ examples:
 exit codes: 0 done, 1 run failed, 2 bad input, 130 interrupted"""
 
 
+class OneLineErrorParser(argparse.ArgumentParser):
+    """argparse with its usage errors on one line, like every other bad input (exit code 2)."""
+
+    def error(self, message: str):  # type: ignore[override]
+        print(f"error: {self.prog}: {message} (see {self.prog} --help)", file=sys.stderr)
+        sys.exit(EXIT_BAD_INPUT)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineErrorParser(
         prog="optim", description=DESCRIPTION, epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--debug", action="store_true",
                         help="show the full traceback of an error instead of the one-line message")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineErrorParser)
 
     def add_config(p: argparse.ArgumentParser) -> None:
         p.add_argument("config", metavar="CONFIG", help="YAML config file, e.g. configs/qtt.yaml")
@@ -108,14 +117,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        # the reader went away (`optim evaluate … | head -1`): not an error of ours
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_OK
 
 
 def _load(args: argparse.Namespace, extra_overrides: Sequence[str] = ()):
     from optim.config import load_config
-    from optim.registry import build_problem
 
     loaded = load_config(args.config, [*args.overrides, *extra_overrides])
-    return loaded, build_problem(loaded)
+    return loaded, loaded.problem
 
 
 def resolved_config_yaml(loaded, problem) -> str:
@@ -216,46 +229,29 @@ def parse_design_argument(text: str) -> dict[str, float]:
 
 
 def design_from_csv(path: Path, row: int, names: Sequence[str]) -> dict[str, float]:
-    """The variables of one row of a CSV (e.g. a pareto.csv)."""
-    import pandas as pd
+    """The variables of one row of a CSV (e.g. a pareto.csv); row 0 is the first data row."""
+    from optim.tables import numeric_columns, read_csv_table
 
-    if not path.is_file():
-        raise InputError(f"--from-csv {path}: no such file")
-    try:
-        frame = pd.read_csv(path)
-    except pd.errors.EmptyDataError:
-        raise InputError(f"--from-csv {path}: empty file, expected a header and at least one row") from None
-    except (pd.errors.ParserError, UnicodeDecodeError) as exc:
-        raise InputError(f"--from-csv {path}: not a readable CSV ({str(exc).splitlines()[0]})") from None
-    missing = [n for n in names if n not in frame.columns]
-    if missing:
-        raise InputError(f"--from-csv {path}: missing column{'s' if len(missing) > 1 else ''} "
-                         f"{', '.join(missing)} (the problem's variables)")
+    label = f"--from-csv {path}"
+    frame = read_csv_table(path, label)
     if not 0 <= row < len(frame):
-        raise InputError(f"--from-csv {path}: --row {row} is out of range; the file has {len(frame)} data rows "
-                         f"(0 … {len(frame) - 1})")
-    design = {}
-    for name in names:
-        value = frame[name].iloc[row]
-        try:
-            design[name] = float(value)
-        except (TypeError, ValueError):
-            raise InputError(f"--from-csv {path}: row {row}, column {name}: got {value!r}, expected a number") \
-                from None
-    return design
+        raise InputError(f"{label}: --row {row} is out of range; the file has {len(frame)} data "
+                         f"row{'s' if len(frame) > 1 else ''} (0 … {len(frame) - 1})")
+    values = numeric_columns(frame.iloc[[row]].reset_index(drop=True), names, label, "the problem's variables")
+    return dict(zip(names, values[0].tolist(), strict=True))
 
 
 def choose_design(args: argparse.Namespace, problem, loaded) -> tuple[dict[str, float], str]:
     """The design of --design, --from-csv/--row or the config's reference_design, validated."""
-    if args.design and args.from_csv:
+    if args.design is not None and args.from_csv is not None:
         raise InputError("--design and --from-csv: give one of them, not both")
-    if args.row is not None and not args.from_csv:
+    if args.row is not None and args.from_csv is None:
         raise InputError("--row: needs --from-csv FILE")
-    if args.design:
+    if args.design is not None:
         return problem.check_design(parse_design_argument(args.design), "--design"), "--design"
-    if args.from_csv:
+    if args.from_csv is not None:
         row = args.row or 0
-        where = f"--from-csv {args.from_csv} --row {row}"
+        where = f"--from-csv {args.from_csv}, row {row}"
         design = design_from_csv(args.from_csv, row, problem.variable_names)
         return problem.check_design(design, where), where
     if problem.reference_design is None:

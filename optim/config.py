@@ -49,8 +49,17 @@ def _check_bounds(value: tuple[float, float]) -> tuple[float, float]:
     return value
 
 
+def _check_range(value: tuple[float, float]) -> tuple[float, float]:
+    lower, upper = value
+    if not lower <= upper:
+        raise ValueError("expected [lower, upper] with lower ≤ upper")
+    return value
+
+
 #: variable bounds ``[lower, upper]``, strictly increasing
 Bounds = Annotated[tuple[float, float], AfterValidator(_check_bounds)]
+#: a closed interval ``[lower, upper]``; equal ends hold the quantity fixed
+Range = Annotated[tuple[float, float], AfterValidator(_check_range)]
 
 
 class ProblemSection(StrictModel):
@@ -69,7 +78,8 @@ class ProblemSection(StrictModel):
         if value is not None and not value:
             raise ValueError("expected at least one objective")
         if value is not None and len(set(value)) != len(value):
-            raise ValueError(f"objectives listed twice in {value}")
+            twice = next(v for v in value if value.count(v) > 1)
+            raise ValueError(f"expected each objective once; '{twice}' is listed twice")
         return value
 
 
@@ -143,6 +153,7 @@ class LoadedConfig:
     path: Path
     raw: dict[str, Any]
     overrides: list[str] = field(default_factory=list)
+    problem: Any = None  #: the validated Problem instance (optim.problem.Problem)
 
     @property
     def run_name(self) -> str:
@@ -153,7 +164,7 @@ class LoadedConfig:
 # Overrides
 
 
-def apply_overrides(raw: dict[str, Any], overrides: list[str]) -> dict[str, Any]:
+def apply_overrides(raw: dict[str, Any], overrides: list[str], path: Path | str = "<config>") -> dict[str, Any]:
     """Return a copy of ``raw`` with each ``a.b.c=value`` applied (value parsed as YAML)."""
     result = copy.deepcopy(raw)
     for item in overrides:
@@ -174,7 +185,7 @@ def apply_overrides(raw: dict[str, Any], overrides: list[str]) -> dict[str, Any]
                 child = node[part] = {}
             if not isinstance(child, dict):
                 where = ".".join(parts[: depth + 1])
-                raise ConfigError(f"--set {item}: '{where}' is {child!r}, not a section with keys")
+                raise ConfigError(f"--set {item} (on {path}): '{where}' is {child!r}, not a section with keys")
             node = child
         node[parts[-1]] = value
     return result
@@ -209,7 +220,7 @@ def load_config(path: str | Path, overrides: list[str] | None = None) -> LoadedC
     if not isinstance(raw, dict):
         raise ConfigError(f"{path}: top level is a {type(raw).__name__}, expected a mapping with "
                           "'problem' and 'algorithm'")
-    merged = apply_overrides(raw, overrides)
+    merged = apply_overrides(raw, overrides, path)
     try:
         config = Config.model_validate(merged)
     except ValidationError as exc:
@@ -218,7 +229,7 @@ def load_config(path: str | Path, overrides: list[str] | None = None) -> LoadedC
     # The problem validates its own section; imported here to keep config free of model imports.
     from optim.registry import build_problem
 
-    build_problem(loaded)  # raises ConfigError on a bad problem section
+    loaded.problem = build_problem(loaded)  # raises ConfigError on a bad problem section
     return loaded
 
 
@@ -248,7 +259,6 @@ def describe_validation_error(
     loc = tuple(first["loc"])
     loc_in_model = _strip_union_tags(model, loc)
     keypath = ".".join(str(p) for p in (*prefix, *loc_in_model)) or "(top level)"
-    source = source_of(keypath, path, overrides or [])
     kind = first["type"]
     if kind == "extra_forbidden":
         allowed = _allowed_keys(model, loc_in_model[:-1])
@@ -257,26 +267,52 @@ def describe_validation_error(
             what += f" (expected one of: {', '.join(sorted(allowed))})"
     elif kind == "missing":
         what = "missing required key"
-    elif kind == "union_tag_invalid":
+    elif kind in ("union_tag_invalid", "union_tag_not_found"):
         ctx = first.get("ctx", {})
-        keypath += f".{ctx.get('discriminator', 'name').strip(chr(39))}"
-        tags = [t.strip(" '") for t in str(ctx.get("expected_tags", "")).split(",")]
-        what = f"got {_short(ctx.get('tag'))}, expected one of {one_of(tags)}{did_you_mean(str(ctx.get('tag')), tags)}"
-    elif isinstance(first.get("input"), dict):
+        keypath += f".{str(ctx.get('discriminator', 'name')).strip(chr(39))}"
+        tags = _union_tags(model, loc_in_model)
+        if kind == "union_tag_not_found":
+            what = f"missing required key (expected {expected_choice(tags)})"
+        else:
+            tag = str(ctx.get("tag"))
+            what = f"got {_short(ctx.get('tag'))}, expected {expected_choice(tags)}{did_you_mean(tag, tags)}"
+    elif kind == "value_error" and isinstance(first.get("input"), dict):
         what = _expected(first["msg"])  # a whole-section check: the section itself is the value
     else:
         what = f"got {_short(first.get('input'))}, {_expected(first['msg'])}"
+    source = source_of(keypath, path, overrides or [])
     more = f" (and {len(errors) - 1} more error{'s' if len(errors) > 2 else ''})" if len(errors) > 1 else ""
     return f"{source}: {keypath}: {what}{more}"
 
 
 def source_of(keypath: str, path: Path | str, overrides: list[str]) -> str:
-    """The ``--set`` argument that supplied ``keypath`` (or a parent or child of it), else the file."""
+    """Who supplied ``keypath``: a ``--set`` of that key (or of a section holding it), else the file.
+
+    A whole-section check (e.g. "exactly one of n_gen or n_eval") fails on the section as the file
+    and the overrides inside it made it, so it names both.
+    """
+    inside = []
     for item in reversed(overrides):
         key = item.split("=", 1)[0].strip()
-        if keypath == key or keypath.startswith(key + ".") or key.startswith(keypath + "."):
+        if keypath == key or keypath.startswith(key + "."):
             return f"--set {item} (on {path})"
+        if key.startswith(keypath + "."):
+            inside.append(item)
+    if inside:
+        return f"{path} with --set {inside[0]}"
     return str(path)
+
+
+def expected_choice(choices: list[str]) -> str:
+    """``'a'`` for one choice, ``one of 'a', 'b' or 'c'`` for several."""
+    return one_of(choices) if len(choices) == 1 else f"one of {one_of(choices)}"
+
+
+def _union_tags(model: type[BaseModel], loc: tuple[Any, ...]) -> list[str]:
+    candidates: list[Any] = [model]
+    for step in loc:
+        candidates = _descend(candidates, step)
+    return [t for t in (_tag_of(m) for m in _models_in_list(candidates)) if t]
 
 
 def _expected(msg: str) -> str:
@@ -286,6 +322,9 @@ def _expected(msg: str) -> str:
     msg = msg.replace("Input should be ", "expected ")
     msg = msg.replace("finite number", "finite number (not NaN or inf)")
     msg = re.sub(r"^expected (greater|less) than", r"expected a number \1 than", msg)
+    msg = re.sub(r", unable to (parse|interpret) .*$", "", msg)
+    msg = re.sub(r"a valid dictionary or (instance of|object to extract fields from)\b.*$", "a mapping of keys", msg)
+    msg = msg.replace("a valid tuple", "a list [lower, upper]")
     return msg[0].lower() + msg[1:] if msg else msg
 
 

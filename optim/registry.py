@@ -29,13 +29,20 @@ def resolve_problem_class(name: str, source: str = "<config>") -> type[Problem]:
             )
         target = name
     module_name, _, class_name = target.partition(":")
+    if not module_name or module_name.startswith(".") or not class_name:
+        raise ConfigError(
+            f"{source}: problem.name: got '{name}', expected 'package.module:Class' with an absolute module path"
+        )
     try:
         module = importlib.import_module(module_name)
-    except ImportError as exc:
+    except Exception as exc:  # noqa: BLE001 - any failure to import a user's module is bad input
         raise ConfigError(
-            f"{source}: problem.name: got '{name}', module '{module_name}' does not import ({exc})"
+            f"{source}: problem.name: got '{name}', module '{module_name}' does not import "
+            f"({type(exc).__name__}: {exc})"
         ) from None
     cls = getattr(module, class_name, None)
+    if cls is None:
+        raise ConfigError(f"{source}: problem.name: got '{name}', module '{module_name}' has no '{class_name}'")
     if not (isinstance(cls, type) and issubclass(cls, Problem)):
         raise ConfigError(
             f"{source}: problem.name: got '{name}', expected '{class_name}' in module '{module_name}' "

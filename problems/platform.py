@@ -38,9 +38,9 @@ from typing import Literal
 import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
-from pydantic import Field, model_validator
+from pydantic import Field
 
-from optim.config import StrictModel
+from optim.config import Range, StrictModel
 
 N_LEGS = 6
 
@@ -214,23 +214,15 @@ class PlatformWorkspace(StrictModel):
     ``include_centre``, the centre; ``grid`` takes ``points_per_axis`` values along each such axis.
     """
 
-    x_mm: tuple[float, float] = (-300.0, 300.0)
-    y_mm: tuple[float, float] = (-300.0, 300.0)
-    z_mm: tuple[float, float] = (-300.0, 300.0)
-    rot_z_deg: tuple[float, float] = Field(default=(0.0, 0.0), description="α, about z (Euler angle 1)")
-    rot_y_deg: tuple[float, float] = Field(default=(-5.0, 5.0), description="β, about y (Euler angle 2)")
-    rot_x_deg: tuple[float, float] = Field(default=(-5.0, 5.0), description="γ, about x (Euler angle 3)")
+    x_mm: Range = (-300.0, 300.0)
+    y_mm: Range = (-300.0, 300.0)
+    z_mm: Range = (-300.0, 300.0)
+    rot_z_deg: Range = Field(default=(0.0, 0.0), description="α, about z (Euler angle 1)")
+    rot_y_deg: Range = Field(default=(-5.0, 5.0), description="β, about y (Euler angle 2)")
+    rot_x_deg: Range = Field(default=(-5.0, 5.0), description="γ, about x (Euler angle 3)")
     sampling: Literal["corners", "grid"] = "corners"
     points_per_axis: int = Field(default=3, ge=2, le=15)
     include_centre: bool = True
-
-    @model_validator(mode="after")
-    def _ordered(self) -> PlatformWorkspace:
-        for name in ("x_mm", "y_mm", "z_mm", "rot_z_deg", "rot_y_deg", "rot_x_deg"):
-            lower, upper = getattr(self, name)
-            if lower > upper:
-                raise ValueError(f"{name} is [{lower:g}, {upper:g}]; expected lower ≤ upper")
-        return self
 
     def poses(self) -> NDArray[np.float64]:
         """(M, 6) poses ``[x, y, z, α, β, γ]`` in SI (m, rad), offsets from the zero pose."""

@@ -24,7 +24,7 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator
 
 from optim.batch import BatchFunction, expand_pairs, reshape_pairs
 from optim.config import StrictModel
@@ -91,17 +91,20 @@ class QTTParameters(StrictModel):
         default=1.0e3, gt=1, description="worst homogenised condition number above which a design is rejected"
     )
 
-    @model_validator(mode="after")
-    def _consistent(self) -> QTTParameters:
-        lo, hi = self.elevation_deg
-        if not (-90.0 <= lo <= hi <= 180.0):
-            raise ValueError(f"elevation_deg is [{lo:g}, {hi:g}]; expected lower ≤ upper within [-90, 180]")
-        if hi - lo >= 180.0:
-            raise ValueError("elevation_deg spans 180° or more; expected a narrower elevation range")
-        rmin, rmax = self.leg_length_ratio
-        if not (0 < rmin < 1 < rmax):
-            raise ValueError(f"leg_length_ratio is [{rmin:g}, {rmax:g}]; expected 0 < lower < 1 < upper")
-        return self
+    @field_validator("elevation_deg")
+    @classmethod
+    def _elevation_range(cls, value: tuple[float, float]) -> tuple[float, float]:
+        lo, hi = value
+        if not (-90.0 <= lo <= hi <= 180.0 and hi - lo < 180.0):
+            raise ValueError("expected [lower, upper] with lower ≤ upper, within [-90, 180] and spanning < 180°")
+        return value
+
+    @field_validator("leg_length_ratio")
+    @classmethod
+    def _ratio_range(cls, value: tuple[float, float]) -> tuple[float, float]:
+        if not (0 < value[0] < 1 < value[1]):
+            raise ValueError("expected [lower, upper] with 0 < lower < 1 < upper")
+        return value
 
 
 def attachment_points(x: ca.SX, r_P: ca.SX) -> tuple[ca.SX, ca.SX]:

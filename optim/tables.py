@@ -1,0 +1,67 @@
+"""Reading the CSV files users hand to the commands (a pareto.csv, a list of designs).
+
+Every problem is an :class:`~optim.errors.InputError` naming the file and, where there is one,
+the row and the column: a missing or empty file, a ragged row (pandas would silently take surplus
+leading fields as an index and shift every column), a missing column, a cell that is not a number.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from optim.errors import InputError
+
+
+def read_csv_table(path: Path, label: str) -> pd.DataFrame:
+    """A CSV with a header and at least one data row, every row as long as the header.
+
+    ``label`` is how the file is named in messages (e.g. ``--from-csv results/…/pareto.csv``).
+    """
+    path = Path(path)
+    if path.is_dir():
+        raise InputError(f"{label}: is a directory, expected a CSV file")
+    if not path.is_file():
+        raise InputError(f"{label}: no such file")
+    try:
+        with path.open(newline="", encoding="utf-8") as handle:
+            rows = list(csv.reader(handle))
+    except UnicodeDecodeError:
+        raise InputError(f"{label}: not a text CSV file (not UTF-8)") from None
+    except csv.Error as exc:
+        raise InputError(f"{label}: not a readable CSV ({exc})") from None
+    rows = [r for r in rows if r]
+    if not rows:
+        raise InputError(f"{label}: empty file, expected a header and at least one data row")
+    header = rows[0]
+    if len(rows) == 1:
+        raise InputError(f"{label}: no data rows, only a header")
+    for number, row in enumerate(rows[1:]):
+        if len(row) != len(header):
+            raise InputError(
+                f"{label}: row {number} has {len(row)} fields, the header has {len(header)}; "
+                "expected every row as long as the header"
+            )
+    return pd.DataFrame(rows[1:], columns=header)
+
+
+def numeric_columns(frame: pd.DataFrame, names: Sequence[str], label: str, what: str) -> np.ndarray:
+    """The named columns as floats, (rows, len(names)); every cell must be a finite number."""
+    missing = [n for n in names if n not in frame.columns]
+    if missing:
+        raise InputError(f"{label}: missing column{'s' if len(missing) > 1 else ''} {', '.join(missing)} ({what})")
+    out = np.empty((len(frame), len(names)))
+    for j, name in enumerate(names):
+        for i, cell in enumerate(frame[name]):
+            try:
+                value = float(cell)
+            except (TypeError, ValueError):
+                raise InputError(f"{label}, row {i}: {name}: got {cell!r}, expected a number") from None
+            if not np.isfinite(value):
+                raise InputError(f"{label}, row {i}: {name}: got {cell!r}, expected a finite number")
+            out[i, j] = value
+    return out
