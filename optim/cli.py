@@ -77,6 +77,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="run directory (must not exist or be empty); default results/<config name>/run-<time>")
     run.add_argument("--seed", type=int, metavar="N", help="random seed (same as --set algorithm.seed=N)")
     run.add_argument("--quiet", action="store_true", help="no progress lines, only the final summary")
+    run.add_argument("--verbose", action="store_true", help="let IPOPT print its iterations (nlp and hybrid solvers)")
 
     ev = sub.add_parser("evaluate", help="objectives, constraints and feasibility of one design",
                         description="Evaluate one design with the same code the solvers use.")
@@ -102,7 +103,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, unknown = parser.parse_known_args(argv)
+    if unknown:
+        prog = f"optim {args.command}" if args.command else "optim"
+        print(f"error: {prog}: unrecognized arguments: {' '.join(unknown)} (see {prog} --help)", file=sys.stderr)
+        return EXIT_BAD_INPUT
     if args.command is None:
         parser.print_help()
         return EXIT_BAD_INPUT
@@ -145,20 +150,12 @@ def resolved_config_yaml(loaded, problem) -> str:
     return yaml.safe_dump(data, sort_keys=False, default_flow_style=None, allow_unicode=True)
 
 
-def _progress_printer(problem, settings, every: int):
-    total = settings.termination.n_gen
-    names = problem.objective_names
+def _progress_printer(every: int, total: int | None):
+    """Print solver progress to stderr; generation lines every ``every`` generations, first and last."""
 
-    def report(row: dict[str, float]) -> None:
-        gen = int(row["generation"])
-        if gen % every and gen != 1 and gen != total:
-            return
-        best = "  ".join(
-            f"{n}={row[f'best_{n}']:.4g}" if math.isfinite(row[f"best_{n}"]) else f"{n}=–" for n in names
-        )
-        of = f"/{total}" if total else ""
-        print(f"gen {gen:>4}{of}  evals {int(row['evaluations']):>7}  feasible {int(row['feasible']):>4}"
-              f"  front {int(row['front_size']):>4}  best {best}", file=sys.stderr, flush=True)
+    def report(line: str, index: int | None) -> None:
+        if index is None or index == 1 or index % every == 0 or index == total:
+            print(line, file=sys.stderr, flush=True)
 
     return report
 
@@ -176,13 +173,13 @@ def cmd_run(args: argparse.Namespace) -> int:
     settings = config.algorithm
     if not args.quiet:
         print(f"{problem.name}: {problem.n_var} variables, {problem.n_obj} objectives, {problem.n_constr} "
-              f"constraints; {settings.name} pop {settings.pop_size}, seed {settings.seed} → {run_dir}",
-              file=sys.stderr, flush=True)
-    progress = None if args.quiet else _progress_printer(problem, settings, config.output.progress_every)
+              f"constraints; solver {settings.name}, seed {settings.seed} → {run_dir}", file=sys.stderr, flush=True)
+    total = getattr(getattr(settings, "termination", None), "n_gen", None)
+    progress = None if args.quiet else _progress_printer(config.output.progress_every, total)
 
     previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
     try:
-        result = solve(problem, settings, progress)
+        result = solve(problem, settings, progress, verbose=args.verbose)
     finally:
         signal.signal(signal.SIGTERM, previous)
     info = write_run(run_dir, problem, result, resolved, settings.seed, started)
@@ -237,7 +234,7 @@ def design_from_csv(path: Path, row: int, names: Sequence[str]) -> dict[str, flo
     if not 0 <= row < len(frame):
         raise InputError(f"{label}: --row {row} is out of range; the file has {len(frame)} data "
                          f"row{'s' if len(frame) > 1 else ''} (0 … {len(frame) - 1})")
-    values = numeric_columns(frame.iloc[[row]].reset_index(drop=True), names, label, "the problem's variables")
+    values = numeric_columns(frame, names, label, "the problem's variables", rows=[row])
     return dict(zip(names, values[0].tolist(), strict=True))
 
 

@@ -31,15 +31,34 @@ from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
 import yaml
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Field,
+    Strict,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from optim.errors import ConfigError, did_you_mean, one_of
 
 
 class StrictModel(BaseModel):
-    """Base of every config model: unknown keys and NaN/inf are errors."""
+    """Base of every config model: unknown keys and NaN/inf are errors.
+
+    Numbers are declared :data:`Int` / :data:`Float` (strict): pydantic's lax mode would read a YAML
+    ``true`` as 1 and a quoted ``"3"`` as 3.
+    """
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
+
+
+#: a number that must be given as one: true/false and strings are refused (ints are fine for floats)
+Float = Annotated[float, Strict()]
+#: an integer that must be given as one
+Int = Annotated[int, Strict()]
 
 
 def _check_bounds(value: tuple[float, float]) -> tuple[float, float]:
@@ -57,9 +76,9 @@ def _check_range(value: tuple[float, float]) -> tuple[float, float]:
 
 
 #: variable bounds ``[lower, upper]``, strictly increasing
-Bounds = Annotated[tuple[float, float], AfterValidator(_check_bounds)]
+Bounds = Annotated[tuple[Float, Float], AfterValidator(_check_bounds)]
 #: a closed interval ``[lower, upper]``; equal ends hold the quantity fixed
-Range = Annotated[tuple[float, float], AfterValidator(_check_range)]
+Range = Annotated[tuple[Float, Float], AfterValidator(_check_range)]
 
 
 class ProblemSection(StrictModel):
@@ -70,7 +89,7 @@ class ProblemSection(StrictModel):
     variables: dict[str, Bounds] = Field(default_factory=dict)
     objectives: list[str] | None = None
     constraints: dict[str, bool] = Field(default_factory=dict)
-    reference_design: dict[str, float] | None = None
+    reference_design: dict[str, Float] | None = None
 
     @field_validator("objectives")
     @classmethod
@@ -86,8 +105,8 @@ class ProblemSection(StrictModel):
 class Termination(StrictModel):
     """Stop after ``n_gen`` generations or ``n_eval`` evaluations (exactly one)."""
 
-    n_gen: int | None = Field(default=None, ge=1)
-    n_eval: int | None = Field(default=None, ge=1)
+    n_gen: Int | None = Field(default=None, ge=1)
+    n_eval: Int | None = Field(default=None, ge=1)
 
     @model_validator(mode="after")
     def _exactly_one(self) -> Termination:
@@ -99,34 +118,80 @@ class Termination(StrictModel):
 class SBXCrossover(StrictModel):
     """Simulated binary crossover; defaults are pymoo's NSGA-II defaults."""
 
-    prob: float = Field(default=0.9, ge=0.0, le=1.0, description="probability that a mating crosses over")
-    prob_var: float = Field(default=0.5, ge=0.0, le=1.0, description="probability per variable")
-    eta: float = Field(default=15.0, gt=0.0, description="distribution index")
+    prob: Float = Field(default=0.9, ge=0.0, le=1.0, description="probability that a mating crosses over")
+    prob_var: Float = Field(default=0.5, ge=0.0, le=1.0, description="probability per variable")
+    eta: Float = Field(default=15.0, gt=0.0, description="distribution index")
 
 
 class PolynomialMutation(StrictModel):
     """Polynomial mutation; defaults are pymoo's NSGA-II defaults."""
 
-    prob: float = Field(default=0.9, ge=0.0, le=1.0, description="probability that an offspring mutates")
-    prob_var: float | None = Field(default=None, ge=0.0, le=1.0,
+    prob: Float = Field(default=0.9, ge=0.0, le=1.0, description="probability that an offspring mutates")
+    prob_var: Float | None = Field(default=None, ge=0.0, le=1.0,
                                    description="probability per variable; null = min(0.5, 1/n_var)")
-    eta: float = Field(default=20.0, gt=0.0, description="distribution index")
+    eta: Float = Field(default=20.0, gt=0.0, description="distribution index")
 
 
-class NSGA2Settings(StrictModel):
-    """``algorithm: {name: nsga2, …}`` — pymoo's NSGA-II (Deb et al. 2002)."""
+class NSGA2Options(StrictModel):
+    """NSGA-II's settings (shared by ``nsga2`` and ``hybrid``)."""
 
-    name: Literal["nsga2"]
-    pop_size: int = Field(default=100, ge=4)
-    n_offsprings: int | None = Field(default=None, ge=1)
+    pop_size: Int = Field(default=100, ge=4)
+    n_offsprings: Int | None = Field(default=None, ge=1)
     termination: Termination = Field(default_factory=lambda: Termination(n_gen=100))
-    seed: int = Field(default=1, ge=0)
+    seed: Int = Field(default=1, ge=0)
     crossover: SBXCrossover = Field(default_factory=SBXCrossover)
     mutation: PolynomialMutation = Field(default_factory=PolynomialMutation)
     eliminate_duplicates: bool = True
 
 
-AlgorithmSettings = Annotated[Union[NSGA2Settings], Field(discriminator="name")]  # noqa: UP007
+class NSGA2Settings(NSGA2Options):
+    """``algorithm: {name: nsga2, …}`` — pymoo's NSGA-II (Deb et al. 2002)."""
+
+    name: Literal["nsga2"]
+
+
+IpoptOption = Union[bool, Int, Float, str]  # noqa: UP007
+
+
+class IpoptSettings(StrictModel):
+    """IPOPT (Wächter & Biegler 2006) through ``casadi.nlpsol``, with exact CasADi derivatives."""
+
+    tol: Float = Field(default=1e-8, gt=0, description="IPOPT's convergence tolerance")
+    max_iter: Int = Field(default=500, ge=1)
+    feasibility_margin: Float = Field(
+        default=1e-7, ge=0,
+        description="each constraint g ≤ 0 is imposed as g ≤ −margin, so that IPOPT's solution is "
+                    "feasible when re-evaluated numerically",
+    )
+    options: dict[str, IpoptOption] = Field(
+        default_factory=dict,
+        description="further IPOPT options passed through, e.g. {hessian_approximation: limited-memory}",
+    )
+
+
+class NLPSettings(IpoptSettings):
+    """``algorithm: {name: nlp, …}`` — the ε-constraint method (Haimes et al. 1971; Miettinen 1999 §4.1).
+
+    Minimise ``primary_objective`` subject to every other objective ≤ ε, for ``n_levels`` values of
+    ε spread between that objective's individual optimum and the nadir of the individual optima.
+    """
+
+    name: Literal["nlp"]
+    primary_objective: str | None = Field(default=None, description="the objective minimised; default the first")
+    n_levels: Int = Field(default=20, ge=2, le=1000, description="ε levels per constrained objective")
+    multistart: Int = Field(default=0, ge=0, le=1000,
+                            description="extra Latin-hypercube starting points for each individual optimum")
+    seed: Int = Field(default=1, ge=0, description="seed of the Latin-hypercube sample")
+
+
+class HybridSettings(NSGA2Options):
+    """``algorithm: {name: hybrid, …}`` — NSGA-II, then every front point polished by IPOPT."""
+
+    name: Literal["hybrid"]
+    polish: IpoptSettings = Field(default_factory=IpoptSettings)
+
+
+AlgorithmSettings = Annotated[Union[NSGA2Settings, NLPSettings, HybridSettings], Field(discriminator="name")]  # noqa: UP007
 
 
 class OutputSection(StrictModel):
@@ -134,7 +199,7 @@ class OutputSection(StrictModel):
 
     root: str = "results"
     name: str | None = Field(default=None, description="sub-directory of root; default the config's stem")
-    progress_every: int = Field(default=10, ge=1, description="print progress every N generations")
+    progress_every: Int = Field(default=10, ge=1, description="print progress every N generations")
 
 
 class Config(StrictModel):
@@ -230,6 +295,9 @@ def load_config(path: str | Path, overrides: list[str] | None = None) -> LoadedC
     from optim.registry import build_problem
 
     loaded.problem = build_problem(loaded)  # raises ConfigError on a bad problem section
+    from optim.solvers import check_compatible
+
+    check_compatible(loaded)
     return loaded
 
 
@@ -261,10 +329,20 @@ def describe_validation_error(
     keypath = ".".join(str(p) for p in (*prefix, *loc_in_model)) or "(top level)"
     kind = first["type"]
     if kind == "extra_forbidden":
-        allowed = _allowed_keys(model, loc_in_model[:-1])
+        _, parent = _walk(model, loc[:-1])
+        allowed = _keys_of(parent)
         what = f"unknown key{did_you_mean(str(loc_in_model[-1]), allowed)}"
         if allowed and not did_you_mean(str(loc_in_model[-1]), allowed):
             what += f" (expected one of: {', '.join(sorted(allowed))})"
+    elif kind in ("too_long", "too_short") or (kind == "missing" and loc_in_model and isinstance(loc_in_model[-1], int)):
+        if kind == "missing":
+            keypath, loc = keypath.rsplit(".", 1)[0], loc[:-1]
+        given = first.get("input") if kind != "missing" else _lookup(raw, loc_in_model[:-1])
+        _, reached = _walk(model, loc)
+        lengths = {len(typing.get_args(t)) for t in reached if typing.get_origin(t) is tuple}
+        count = lengths.pop() if len(lengths) == 1 else None
+        shape = "a list [lower, upper]" if count == 2 else f"a list of {count} numbers" if count else "a list"
+        what = f"got {_short(given)}, expected {shape}"
     elif kind == "missing":
         what = "missing required key"
     elif kind in ("union_tag_invalid", "union_tag_not_found"):
@@ -274,8 +352,9 @@ def describe_validation_error(
         if kind == "union_tag_not_found":
             what = f"missing required key (expected {expected_choice(tags)})"
         else:
-            tag = str(ctx.get("tag"))
-            what = f"got {_short(ctx.get('tag'))}, expected {expected_choice(tags)}{did_you_mean(tag, tags)}"
+            given = first.get("input", {}).get("name") if isinstance(first.get("input"), dict) else ctx.get("tag")
+            tag = str(given)
+            what = f"got {_short(given)}, expected {expected_choice(tags)}{did_you_mean(tag, tags)}"
     elif kind == "value_error" and isinstance(first.get("input"), dict):
         what = _expected(first["msg"])  # a whole-section check: the section itself is the value
     else:
@@ -283,6 +362,19 @@ def describe_validation_error(
     source = source_of(keypath, path, overrides or [])
     more = f" (and {len(errors) - 1} more error{'s' if len(errors) > 2 else ''})" if len(errors) > 1 else ""
     return f"{source}: {keypath}: {what}{more}"
+
+
+def _lookup(raw: Any, loc: tuple[Any, ...]) -> Any:
+    """The raw (pre-validation) value at ``loc``, or None."""
+    node = raw
+    for step in loc:
+        if isinstance(node, dict) and step in node:
+            node = node[step]
+        elif isinstance(node, list) and isinstance(step, int) and step < len(node):
+            node = node[step]
+        else:
+            return None
+    return node
 
 
 def source_of(keypath: str, path: Path | str, overrides: list[str]) -> str:
@@ -329,6 +421,8 @@ def _expected(msg: str) -> str:
 
 
 def _short(value: Any) -> str:
+    if value is None or isinstance(value, bool):
+        return {None: "null", True: "true", False: "false"}[value]
     if isinstance(value, float) and not math.isfinite(value):
         return str(value)
     text = repr(value)
@@ -354,6 +448,11 @@ def _models_in(annotation: Any) -> list[type[BaseModel]]:
 
 def _strip_union_tags(model: type[BaseModel], loc: tuple[Any, ...]) -> tuple[Any, ...]:
     """Remove the discriminator tags pydantic inserts into ``loc`` (e.g. ``algorithm.nsga2.x``)."""
+    return _walk(model, loc)[0]
+
+
+def _walk(model: type[BaseModel], loc: tuple[Any, ...]) -> tuple[tuple[Any, ...], list[Any]]:
+    """Follow ``loc`` through the model: (loc without union tags, the candidate types reached)."""
     out: list[Any] = []
     candidates: list[Any] = [model]
     for step in loc:
@@ -365,7 +464,7 @@ def _strip_union_tags(model: type[BaseModel], loc: tuple[Any, ...]) -> tuple[Any
                 continue
         out.append(step)
         candidates = _descend(candidates, step)
-    return tuple(out)
+    return tuple(out), candidates
 
 
 def _tag_of(model: type[BaseModel]) -> str | None:
@@ -392,10 +491,7 @@ def _descend(candidates: list[Any], step: Any) -> list[Any]:
     return nxt
 
 
-def _allowed_keys(model: type[BaseModel], parent_loc: tuple[Any, ...]) -> list[str]:
-    candidates: list[Any] = [model]
-    for step in parent_loc:
-        candidates = _descend(candidates, step)
+def _keys_of(candidates: list[Any]) -> list[str]:
     keys: list[str] = []
     for m in _models_in_list(candidates):
         keys.extend(k for k in m.model_fields if k not in keys)

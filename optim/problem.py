@@ -36,6 +36,12 @@ from optim.errors import ConfigError, InputError, did_you_mean, one_of
 INVALID_DESIGN_VIOLATION = 1.0e6
 
 
+def max_of_terms(terms: Sequence[NDArray[np.float64]], n: int) -> NDArray[np.float64]:
+    """Per design (axis 0, length ``n``), the largest entry over every term array."""
+    return np.max(np.concatenate([np.broadcast_to(t, (n, *np.shape(t)[1:])).reshape(n, -1) for t in terms],
+                                 axis=1), axis=1)
+
+
 @dataclass(frozen=True)
 class Variable:
     """A design variable. ``name`` carries the unit (``r_B1_mm``)."""
@@ -112,6 +118,10 @@ class Problem(ABC):
     variable_specs: ClassVar[tuple[Variable, ...]]
     objective_specs: ClassVar[tuple[Objective, ...]]
     constraint_specs: ClassVar[tuple[Constraint, ...]]
+    #: objectives active when the config does not list them (default: all)
+    default_objectives: ClassVar[tuple[str, ...] | None] = None
+    #: objectives that are not differentiable → the smooth alternative to use in a gradient NLP
+    non_smooth_objectives: ClassVar[dict[str, str]] = {}
 
     def __init__(
         self,
@@ -125,12 +135,12 @@ class Problem(ABC):
     ) -> None:
         self.source = source
         if parameters is None or isinstance(parameters, Mapping):
+            given = dict(parameters or {})
             try:
-                parameters = self.Parameters.model_validate(dict(parameters or {}))
+                parameters = self.Parameters.model_validate(given)
             except ValidationError as exc:
-                raise ConfigError(
-                    describe_validation_error(exc, self.Parameters, source, prefix=("problem", "parameters"))
-                ) from None
+                raise ConfigError(describe_validation_error(
+                    exc, self.Parameters, source, raw=given, prefix=("problem", "parameters"))) from None
         self.parameters = parameters
 
         by_name = {v.name: v for v in self.variable_specs}
@@ -145,7 +155,7 @@ class Problem(ABC):
         self.variables: tuple[Variable, ...] = tuple(variables.values())
 
         all_objectives = {o.name: o for o in self.objective_specs}
-        chosen = list(objectives) if objectives is not None else list(all_objectives)
+        chosen = list(objectives) if objectives is not None else list(self.default_objectives or all_objectives)
         for name in chosen:
             if name not in all_objectives:
                 raise ConfigError(

@@ -43,25 +43,33 @@ def read_csv_table(path: Path, label: str) -> pd.DataFrame:
     for number, row in enumerate(rows[1:]):
         if len(row) != len(header):
             raise InputError(
-                f"{label}: row {number} has {len(row)} fields, the header has {len(header)}; "
+                f"{label}: row {number} has {len(row)} field{'s' if len(row) != 1 else ''}, the header has "
+                f"{len(header)}; "
                 "expected every row as long as the header"
             )
     return pd.DataFrame(rows[1:], columns=header)
 
 
-def numeric_columns(frame: pd.DataFrame, names: Sequence[str], label: str, what: str) -> np.ndarray:
-    """The named columns as floats, (rows, len(names)); every cell must be a finite number."""
+def numeric_columns(
+    frame: pd.DataFrame, names: Sequence[str], label: str, what: str, rows: Sequence[int] | None = None
+) -> np.ndarray:
+    """The named columns as floats, (rows, len(names)); every cell must be a finite number.
+
+    ``rows`` selects data rows (0 = first after the header; default all), kept in messages as numbered.
+    """
     missing = [n for n in names if n not in frame.columns]
     if missing:
         raise InputError(f"{label}: missing column{'s' if len(missing) > 1 else ''} {', '.join(missing)} ({what})")
-    out = np.empty((len(frame), len(names)))
+    selected = list(range(len(frame))) if rows is None else list(rows)
+    out = np.empty((len(selected), len(names)))
     for j, name in enumerate(names):
-        for i, cell in enumerate(frame[name]):
+        for k, i in enumerate(selected):
+            cell = frame[name].iloc[i]
             try:
                 value = float(cell)
             except (TypeError, ValueError):
                 raise InputError(f"{label}, row {i}: {name}: got {cell!r}, expected a number") from None
             if not np.isfinite(value):
                 raise InputError(f"{label}, row {i}: {name}: got {cell!r}, expected a finite number")
-            out[i, j] = value
+            out[k, j] = value
     return out

@@ -40,7 +40,8 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from optim.config import Range, StrictModel
+from optim.config import Int, Range, StrictModel
+from optim.ops import NUMPY
 
 N_LEGS = 6
 
@@ -97,6 +98,17 @@ def homogenised_jacobian(G: ca.SX, characteristic_length: ca.SX) -> ca.SX:
     """
     J = G.T
     return ca.horzcat(J[:, 0:3], J[:, 3:6] / characteristic_length)
+
+
+def frobenius_condition(J: ca.SX) -> ca.SX:
+    """Smooth condition measure ``‖J‖_F·‖J⁻¹‖_F / n`` of a square matrix (1 for an orthogonal J).
+
+    Unlike the 2-norm condition number σ_max/σ_min it is differentiable wherever J is regular, so
+    the NLP can use it; ``κ₂/n ≤ κ_F ≤ κ₂``.
+    """
+    n = J.shape[0]
+    inverse = ca.solve(J, ca.SX.eye(n)) if isinstance(J, ca.SX) else ca.inv(J)
+    return ca.norm_fro(J) * ca.norm_fro(inverse) / n
 
 
 def balancing_leg_forces(G: ca.SX, wrench: ca.SX) -> ca.SX:
@@ -182,24 +194,36 @@ def condition_numbers(jacobians: NDArray[np.float64]) -> NDArray[np.float64]:
     return out.reshape(shape)
 
 
+def elevation_peaks(a, b, lower: float, upper: float, xp=NUMPY):
+    """``(max f, max −f)`` of ``f(φ) = a cos φ + b sin φ`` over ``φ ∈ [lower, upper]`` (rad), exact.
+
+    In the frame of the interval's mid-point m (half-width h < 90°), ``f = p cos ψ + q sin ψ`` with
+    ``p = a cos m + b sin m``, ``q = −a sin m + b cos m``, ``ψ ∈ [−h, h]``. The peak ``hypot(p, q)`` is
+    inside the interval when ``p > 0`` and ``|q| ≤ p tan h``; otherwise the maximum is at the end
+    point on the side of q, ``p cos h + |q| sin h``. Both branches meet with equal value and slope,
+    so each peak is a C¹ function of (a, b) — usable by a gradient NLP (DESIGN.md §3) — and the
+    largest |f| over the interval is ``max(max f, max −f)``: two smooth constraints per leg and pose
+    replace a grid in elevation. ``xp`` is :data:`optim.ops.NUMPY` or :data:`optim.ops.CASADI`.
+    """
+    if not (upper >= lower and upper - lower < np.pi):
+        raise ValueError(f"elevation interval [{lower}, {upper}] must be non-empty and shorter than π")
+    mid, half = 0.5 * (lower + upper), 0.5 * (upper - lower)
+    p = a * np.cos(mid) + b * np.sin(mid)
+    q = -a * np.sin(mid) + b * np.cos(mid)
+    amplitude = xp.sqrt(p * p + q * q)
+    end = xp.abs(q) * np.sin(half)
+    tan_half = np.tan(half)
+    top = xp.where(xp.logical_and(p > 0, xp.abs(q) <= p * tan_half), amplitude, p * np.cos(half) + end)
+    bottom = xp.where(xp.logical_and(-p > 0, xp.abs(q) <= -p * tan_half), amplitude, -p * np.cos(half) + end)
+    return top, bottom
+
+
 def max_abs_sinusoid(
     a: NDArray[np.float64], b: NDArray[np.float64], lower: float, upper: float
 ) -> NDArray[np.float64]:
-    """Exact ``max |a cos φ + b sin φ|`` over ``φ ∈ [lower, upper]`` (rad), elementwise.
-
-    ``a cos φ + b sin φ = A cos(φ − θ)`` with ``A = hypot(a, b)``, ``θ = atan2(b, a)``; the maximum
-    of its modulus is ``A`` if some ``θ + kπ`` lies in the interval, else at an end point.
-    """
-    if not upper >= lower:
-        raise ValueError(f"elevation interval [{lower}, {upper}] is empty")
-    at_ends = np.maximum(
-        np.abs(a * np.cos(lower) + b * np.sin(lower)), np.abs(a * np.cos(upper) + b * np.sin(upper))
-    )
-    amplitude = np.hypot(a, b)
-    theta = np.arctan2(b, a)
-    k = np.ceil((lower - theta) / np.pi)
-    interior = theta + k * np.pi <= upper
-    return np.where(interior, amplitude, at_ends)
+    """Exact ``max |a cos φ + b sin φ|`` over ``φ ∈ [lower, upper]`` (rad), elementwise."""
+    top, bottom = elevation_peaks(np.asarray(a, float), np.asarray(b, float), lower, upper)
+    return np.maximum(top, bottom)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -221,7 +245,7 @@ class PlatformWorkspace(StrictModel):
     rot_y_deg: Range = Field(default=(-5.0, 5.0), description="β, about y (Euler angle 2)")
     rot_x_deg: Range = Field(default=(-5.0, 5.0), description="γ, about x (Euler angle 3)")
     sampling: Literal["corners", "grid"] = "corners"
-    points_per_axis: int = Field(default=3, ge=2, le=15)
+    points_per_axis: Int = Field(default=3, ge=2, le=15)
     include_centre: bool = True
 
     def poses(self) -> NDArray[np.float64]:

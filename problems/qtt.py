@@ -26,18 +26,20 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field, field_validator
 
-from optim.batch import BatchFunction, expand_pairs, reshape_pairs
-from optim.config import StrictModel
+from optim.batch import BatchFunction, default_threads, expand_pairs, reshape_pairs
+from optim.config import Float, StrictModel
 from optim.errors import ConfigError
-from optim.problem import Constraint, Objective, Problem, Variable
+from optim.ops import CASADI, NUMPY
+from optim.problem import Constraint, Objective, Problem, Variable, max_of_terms
 from problems.platform import (
     PlatformWorkspace,
     balancing_leg_forces,
     condition_numbers,
+    elevation_peaks,
+    frobenius_condition,
     gravity_wrench_basis,
     homogenised_jacobian,
     leg_geometry,
-    max_abs_sinusoid,
     rotation_zyx,
     static_matrix,
 )
@@ -60,6 +62,8 @@ VARIABLES = (
     Variable("alpha_6_deg", 5.0, 90.0, "deg", "angle of P5/P6 from the −x axis", "α6"),
 )
 VARIABLE_NAMES = tuple(v.name for v in VARIABLES)
+#: config units (mm, deg) → SI (m, rad), per variable
+SI_SCALE = np.array([MM] * 4 + [np.pi / 180.0] * 6)
 
 #: Table 3 of the paper (the published NSGA-II optimum)
 TABLE_3_DESIGN = {
@@ -72,22 +76,22 @@ TABLE_3_DESIGN = {
 class QTTParameters(StrictModel):
     """Fixed parameters of the QTT dimensional problem (``problem.parameters``)."""
 
-    r_P_mm: float = Field(default=1555.0, gt=0, description="mobile platform radius, fixed by the antenna (§5.1)")
-    payload_mass_kg: float = Field(default=4000.0, gt=0, description="sub-reflector mass (Table 1)")
-    gravity_m_s2: float = Field(default=9.8, gt=0, description="g as in eq (17)")
-    centre_of_mass_mm: tuple[float, float, float] = Field(
+    r_P_mm: Float = Field(default=1555.0, gt=0, description="mobile platform radius, fixed by the antenna (§5.1)")
+    payload_mass_kg: Float = Field(default=4000.0, gt=0, description="sub-reflector mass (Table 1)")
+    gravity_m_s2: Float = Field(default=9.8, gt=0, description="g as in eq (17)")
+    centre_of_mass_mm: tuple[Float, Float, Float] = Field(
         default=(0.0, 0.0, 0.0),
         description="payload centre of mass in the platform frame; the paper puts it at the centre",
     )
-    elevation_deg: tuple[float, float] = Field(default=(5.0, 88.0), description="elevation range, 90° = zenith")
+    elevation_deg: tuple[Float, Float] = Field(default=(5.0, 88.0), description="elevation range, 90° = zenith")
     workspace: PlatformWorkspace = Field(default_factory=PlatformWorkspace)
-    characteristic_length_mm: float | None = Field(
+    characteristic_length_mm: Float | None = Field(
         default=None, gt=0, description="length homogenising the Jacobian; default r_P"
     )
-    leg_length_ratio: tuple[float, float] = Field(
+    leg_length_ratio: tuple[Float, Float] = Field(
         default=(2.0 / 3.0, 4.0 / 3.0), description="allowed leg length over its zero-pose length (§5.1.1)"
     )
-    condition_number_limit: float = Field(
+    condition_number_limit: Float = Field(
         default=1.0e3, gt=1, description="worst homogenised condition number above which a design is rejected"
     )
 
@@ -143,7 +147,7 @@ def design_pose_function() -> ca.Function:
 
     Outputs: ``length_ratio`` (6) leg length over its zero-pose length; ``forces`` (6×2) leg
     forces [N] per unit cos φ and sin φ, so that f(φ) = forces[:,0] cos φ + forces[:,1] sin φ;
-    ``J_h`` (6×6) the homogenised Jacobian.
+    ``J_h`` (6×6) the homogenised Jacobian; ``kappa_F`` its Frobenius condition measure.
     """
     x = ca.SX.sym("x", 10)
     pose = ca.SX.sym("pose", 6)
@@ -156,12 +160,13 @@ def design_pose_function() -> ca.Function:
     lengths, units, arms = leg_geometry(B, P, zero_position + pose[0:3], R)
     G = static_matrix(units, arms)
     forces = balancing_leg_forces(G, gravity_wrench_basis(mass, gravity, R @ com))
+    J_h = homogenised_jacobian(G, length)
     return ca.Function(
         "qtt_design_pose",
         [x, pose, p],
-        [(lengths / lengths_0).T, forces, homogenised_jacobian(G, length)],
+        [(lengths / lengths_0).T, forces, J_h, frobenius_condition(J_h)],
         ["x", "pose", "p"],
-        ["length_ratio", "forces", "J_h"],
+        ["length_ratio", "forces", "J_h", "kappa_F"],
     )
 
 
@@ -210,11 +215,15 @@ class QTTDimensionalProblem(Problem):
                   "largest absolute leg force over the workspace and elevation range"),
         Objective("max_condition_number", "min", "1",
                   "worst 2-norm condition number of the homogenised Jacobian over the workspace"),
+        Objective("max_condition_number_frobenius", "min", "1",
+                  "worst Frobenius condition measure ‖J‖_F‖J⁻¹‖_F/6 of the homogenised Jacobian (smooth)"),
     )
+    default_objectives = ("max_leg_force_kN", "max_condition_number")  # eq (17), (18)
+    non_smooth_objectives = {"max_condition_number": "max_condition_number_frobenius"}
     constraint_specs = (
         Constraint("leg_length_min", "every leg at least leg_length_ratio[0] of its zero-pose length"),
         Constraint("leg_length_max", "every leg at most leg_length_ratio[1] of its zero-pose length"),
-        Constraint("conditioning", "worst condition number below condition_number_limit (non-singular)"),
+        Constraint("conditioning", "worst Frobenius condition measure below condition_number_limit (non-singular)"),
         Constraint("r_B1_le_r_B2", "r_B1 ≤ r_B2 (eq 18)"),
         Constraint("h_B_le_h_PB", "h_B ≤ h_PB (eq 18)"),
         Constraint("alpha_4_le_alpha_3", "α4 ≤ α3 (eq 18)"),
@@ -261,10 +270,7 @@ class QTTDimensionalProblem(Problem):
     @staticmethod
     def design_vector_si(X: Mapping[str, NDArray[np.float64]]) -> NDArray[np.float64]:
         """(n, 10) design matrix in SI (m, rad) from named columns in mm and deg."""
-        return np.column_stack(
-            [np.asarray(X[n], dtype=float) * MM for n in VARIABLE_NAMES[:4]]
-            + [np.deg2rad(np.asarray(X[n], dtype=float)) for n in VARIABLE_NAMES[4:]]
-        )
+        return np.column_stack([np.asarray(X[n], dtype=float) for n in VARIABLE_NAMES]) * SI_SCALE
 
     def evaluate_poses(
         self, X: Mapping[str, NDArray[np.float64]], poses: NDArray[np.float64] | None = None
@@ -273,40 +279,81 @@ class QTTDimensionalProblem(Problem):
         poses = self.poses if poses is None else poses
         designs = self.design_vector_si(X)
         pair_x, pair_pose = expand_pairs(designs, poses)
-        ratio, forces, jac = self._batch(pair_x, pair_pose, self.parameter_vector)
+        ratio, forces, jac, kappa_f = self._batch(pair_x, pair_pose, self.parameter_vector)
         n = designs.shape[0]
         return {
             "length_ratio": reshape_pairs(ratio[:, :, 0], n),
             "force_cos_N": reshape_pairs(forces[:, :, 0], n),
             "force_sin_N": reshape_pairs(forces[:, :, 1], n),
             "jacobian_h": reshape_pairs(jac, n),
+            "kappa_F": reshape_pairs(kappa_f[:, 0, 0], n),
         }
 
-    def _evaluate(self, X):
+    def _terms(self, raw, X, xp):
+        """Every objective and constraint as terms whose maximum is its value (one source for both paths).
+
+        ``raw`` holds the model outputs over the sampled poses (numpy (n, M, …) or CasADi (6, M)),
+        ``X`` the variables by name; ``xp`` is :data:`optim.ops.NUMPY` or :data:`optim.ops.CASADI`.
+        The numeric path takes the maximum over the terms of each design; the NLP bounds each term.
+        """
         par = self.parameters
-        raw = self.evaluate_poses(X)
         lo, hi = np.deg2rad(par.elevation_deg)
-        peak = max_abs_sinusoid(raw["force_cos_N"], raw["force_sin_N"], lo, hi)  # (n, M, 6)
-        kappa = condition_numbers(raw["jacobian_h"])  # (n, M)
-        singular = ~np.all(np.isfinite(kappa), axis=1)
-        worst_kappa = np.where(singular, np.inf, np.max(kappa, axis=1))
-        max_force = np.where(singular, np.nan, np.max(peak, axis=(1, 2)) * KN)
-        ratio = raw["length_ratio"]
+        push, pull = elevation_peaks(raw["force_cos_N"], raw["force_sin_N"], lo, hi, xp)
         rmin, rmax = par.leg_length_ratio
-        with np.errstate(invalid="ignore", divide="ignore"):
-            objectives = {"max_leg_force_kN": max_force, "max_condition_number": worst_kappa}
-            objectives["max_condition_number"] = np.where(singular, np.nan, worst_kappa)
-            constraints = {
-                "leg_length_min": np.max(1.0 - ratio / rmin, axis=(1, 2)),
-                "leg_length_max": np.max(ratio / rmax - 1.0, axis=(1, 2)),
-                "conditioning": np.log10(worst_kappa / par.condition_number_limit),
-                "r_B1_le_r_B2": X["r_B1_mm"] / X["r_B2_mm"] - 1.0,
-                "h_B_le_h_PB": X["h_B_mm"] / X["h_PB_mm"] - 1.0,
-                "alpha_4_le_alpha_3": X["alpha_4_deg"] / X["alpha_3_deg"] - 1.0,
-                "r_B2_le_r_P": X["r_B2_mm"] / par.r_P_mm - 1.0,
-                "alpha_6_le_alpha_5": X["alpha_6_deg"] / X["alpha_5_deg"] - 1.0,
-            }
+        objectives = {
+            "max_leg_force_kN": [push * KN, pull * KN],
+            "max_condition_number_frobenius": [raw["kappa_F"]],
+        }
+        constraints = {
+            "leg_length_min": [1.0 - raw["length_ratio"] / rmin],
+            "leg_length_max": [raw["length_ratio"] / rmax - 1.0],
+            "conditioning": [xp.log10(raw["kappa_F"] / par.condition_number_limit)],
+            "r_B1_le_r_B2": [X["r_B1_mm"] / X["r_B2_mm"] - 1.0],
+            "h_B_le_h_PB": [X["h_B_mm"] / X["h_PB_mm"] - 1.0],
+            "alpha_4_le_alpha_3": [X["alpha_4_deg"] / X["alpha_3_deg"] - 1.0],
+            "r_B2_le_r_P": [X["r_B2_mm"] / par.r_P_mm - 1.0],
+            "alpha_6_le_alpha_5": [X["alpha_6_deg"] / X["alpha_5_deg"] - 1.0],
+        }
         return objectives, constraints
+
+    def _evaluate(self, X):
+        raw = self.evaluate_poses(X)
+        n = len(next(iter(X.values())))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            objective_terms, constraint_terms = self._terms(raw, X, NUMPY)
+            objectives = {name: max_of_terms(terms, n) for name, terms in objective_terms.items()}
+            constraints = {name: max_of_terms(terms, n) for name, terms in constraint_terms.items()}
+        # the 2-norm condition number needs singular values: numeric only (not smooth)
+        kappa = condition_numbers(raw["jacobian_h"])
+        singular = ~np.all(np.isfinite(kappa), axis=1) | ~np.all(np.isfinite(raw["kappa_F"]), axis=1)
+        objectives["max_condition_number"] = np.max(kappa, axis=1)
+        for name in objectives:
+            objectives[name] = np.where(singular, np.nan, objectives[name])
+        constraints["conditioning"] = np.where(singular, np.inf, constraints["conditioning"])
+        return objectives, constraints
+
+    def symbolic_terms(self, x: ca.MX):
+        """The NLP's view: active objectives and constraints as CasADi terms (see :meth:`_terms`).
+
+        ``x`` holds the variables in their config units (mm, deg), in :attr:`variables` order.
+        The same :func:`design_pose_function` graph is mapped over the sampled poses.
+        """
+        X = {name: x[j] for j, name in enumerate(self.variable_names)}
+        design = ca.vertcat(*[X[n] for n in VARIABLE_NAMES]) * ca.DM(SI_SCALE)
+        m = len(self.poses)
+        mapped = self.point_function.map(m, "thread", default_threads())
+        ratio, forces, jac, kappa_f = mapped(ca.repmat(design, 1, m), ca.DM(self.poses.T), self.parameter_vector)
+        raw = {
+            "length_ratio": ratio,
+            "force_cos_N": forces[:, list(range(0, 2 * m, 2))],
+            "force_sin_N": forces[:, list(range(1, 2 * m, 2))],
+            "kappa_F": kappa_f,
+        }
+        objective_terms, constraint_terms = self._terms(raw, X, CASADI)
+        return (
+            {o.name: ca.vertcat(*[ca.vec(t) for t in objective_terms[o.name]]) for o in self.objectives},
+            {c.name: ca.vertcat(*[ca.vec(t) for t in constraint_terms[c.name]]) for c in self.constraints},
+        )
 
     # -- analysis ----------------------------------------------------------------------------
 

@@ -8,8 +8,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-#: called by a solver after each generation (or step) with its history row
-ProgressCallback = Callable[[dict[str, float]], None]
+#: called by a solver with a progress line and, for lines that may be thinned out (generations),
+#: their index; ``None`` = always show
+ProgressCallback = Callable[[str, "int | None"], None]
 
 
 @dataclass

@@ -78,6 +78,16 @@ def _feasible_front(pop_X, pop_F, pop_G):
     return Xf[keep], Ff[keep], int(feasible.sum())
 
 
+def _progress_line(problem: Problem, row: dict[str, float], total: int | None) -> str:
+    best = "  ".join(
+        f"{o.name}={row[f'best_{o.name}']:.4g}" if np.isfinite(row[f"best_{o.name}"]) else f"{o.name}=–"
+        for o in problem.objectives
+    )
+    of = f"/{total}" if total else ""
+    return (f"gen {row['generation']:>4}{of}  evals {int(row['evaluations']):>7}  feasible {int(row['feasible']):>4}"
+            f"  front {int(row['front_size']):>4}  best {best}")
+
+
 def solve_nsga2(problem: Problem, settings: NSGA2Settings, progress: ProgressCallback | None = None) -> Result:
     """Run NSGA-II; return the feasible non-dominated designs of the last population."""
     adapter = PymooAdapter(problem)
@@ -111,7 +121,7 @@ def solve_nsga2(problem: Problem, settings: NSGA2Settings, progress: ProgressCal
                 )
             history.append(row)
             if progress is not None:
-                progress(row)
+                progress(_progress_line(problem, row, settings.termination.n_gen), row["generation"])
     except KeyboardInterrupt:
         partial = True
     loop_seconds = time.perf_counter() - start

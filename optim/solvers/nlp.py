@@ -1,0 +1,313 @@
+"""CasADi/IPOPT: ε-constraint Pareto fronts with exact derivatives.
+
+The ε-constraint method (Haimes, Lasdon & Wismer 1971; Miettinen 1999, *Nonlinear Multiobjective
+Optimization*, §4.1): minimise one objective subject to every other objective ≤ ε, for a grid of
+ε between each objective's individual optimum (the ideal) and the nadir of those optima.
+
+The NLP is built from the Problem's own CasADi graph (``Problem.symbolic_terms``, DESIGN.md §3): no
+second copy of the formulas, no finite differences. A non-smooth aggregate "the largest of these
+terms" becomes an epigraph variable ``t`` with one constraint ``term ≤ t`` per term when it is the
+objective, and one constraint ``term ≤ ε`` per term when it is constrained. Each subproblem is
+built once (``casadi.nlpsol``) and solved for many ε through its constraint bounds, warm-started
+from its neighbour. Variables are scaled to [0, 1] between their bounds.
+
+IPOPT's ``return_status`` of every subproblem is recorded; a subproblem that fails, or whose
+solution is infeasible when re-evaluated by the numeric path, is reported and left out of the front.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+from numpy.typing import NDArray
+from scipy.stats import qmc
+
+from optim.config import IpoptSettings, NLPSettings
+from optim.pareto import non_dominated_mask, sense_signs
+from optim.problem import Problem
+from optim.solvers.base import ProgressCallback, Result
+
+#: IPOPT statuses after which the point is a (locally) optimal solution of its subproblem
+CONVERGED = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
+#: CasADi's timing statistics that count as evaluating the model (the rest is IPOPT's own work)
+_EVALUATION_TIMERS = ("nlp_f", "nlp_g", "nlp_grad", "nlp_grad_f", "nlp_jac_g", "nlp_hess_l")
+
+
+@dataclass
+class SubproblemSolution:
+    """One IPOPT solve."""
+
+    x: NDArray[np.float64]  #: design in the problem's units
+    status: str
+    success: bool
+    iterations: int
+    seconds: float
+    evaluation_seconds: float
+    function_calls: int
+
+
+class EpsilonConstraintSubproblem:
+    """``min s_p f_p(x)  s.t.  s_j f_j(x) ≤ ε_j (j ≠ p),  g(x) ≤ −margin,  xl ≤ x ≤ xu``.
+
+    ``s`` converts each objective to minimisation; ``ε`` are the upper bounds of the constraint
+    rows, given per solve (``+inf`` leaves an objective free), so the solver is built once.
+    """
+
+    def __init__(self, problem: Problem, primary: int, settings: IpoptSettings, verbose: bool = False) -> None:
+        self.problem = problem
+        self.primary = primary
+        self.others = [k for k in range(problem.n_obj) if k != primary]
+        self.xl, self.xu = problem.xl, problem.xu
+        span = self.xu - self.xl
+        z = ca.MX.sym("z", problem.n_var)
+        x = ca.DM(self.xl) + ca.DM(span) * z
+        objective_terms, constraint_terms = problem.symbolic_terms(x)
+        signs = sense_signs([o.sense for o in problem.objectives])
+        terms = [objective_terms[o.name] * signs[k] for k, o in enumerate(problem.objectives)]
+
+        primary_terms = terms[primary]
+        self.epigraph = primary_terms.numel() > 1
+        rows: list[ca.MX] = []
+        upper: list[np.ndarray] = []
+        if self.epigraph:
+            t = ca.MX.sym("t")
+            decision = ca.vertcat(z, t)
+            objective = t
+            rows.append(primary_terms - t)
+            upper.append(np.zeros(primary_terms.numel()))
+        else:
+            decision = z
+            objective = primary_terms
+        self._eps_slices = []
+        start = sum(r.numel() for r in rows)
+        for k in self.others:
+            rows.append(terms[k])
+            self._eps_slices.append(slice(start, start + terms[k].numel()))
+            upper.append(np.full(terms[k].numel(), np.inf))
+            start += terms[k].numel()
+        for c in problem.constraints:
+            rows.append(constraint_terms[c.name])
+            upper.append(np.full(constraint_terms[c.name].numel(), -settings.feasibility_margin))
+        g = ca.vertcat(*rows)
+        self.ubg = np.concatenate(upper) if upper else np.zeros(0)
+        self.lbg = np.full(self.ubg.shape, -np.inf)
+        self.n_decision = decision.numel()
+
+        options = {
+            "ipopt.tol": settings.tol,
+            "ipopt.max_iter": settings.max_iter,
+            "ipopt.print_level": 5 if verbose else 0,
+            "ipopt.sb": "yes",
+            "print_time": verbose,
+            **{f"ipopt.{key}": value for key, value in settings.options.items()},
+        }
+        self.solver = ca.nlpsol(f"eps_{problem.objectives[primary].name}", "ipopt",
+                                {"x": decision, "f": objective, "g": g}, options)
+        self._primary_value = ca.Function("primary", [z], [ca.mmax(primary_terms)])
+
+    def solve(self, x0: NDArray[np.float64], epsilon: NDArray[np.float64] | None = None) -> SubproblemSolution:
+        """Solve from design ``x0`` with ``s_j f_j ≤ epsilon[j]`` (minimisation form; None = free)."""
+        span = np.where(self.xu > self.xl, self.xu - self.xl, 1.0)
+        z0 = np.clip((np.asarray(x0, float) - self.xl) / span, 0.0, 1.0)
+        ubg = self.ubg.copy()
+        for index, piece in enumerate(self._eps_slices):
+            ubg[piece] = np.inf if epsilon is None else epsilon[index]
+        lbx, ubx, start = np.zeros(self.n_decision), np.ones(self.n_decision), z0
+        if self.epigraph:
+            t0 = float(self._primary_value(z0))
+            lbx[-1], ubx[-1] = -np.inf, np.inf
+            start = np.append(z0, t0 if np.isfinite(t0) else 0.0)
+        began = time.perf_counter()
+        solution = self.solver(x0=start, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=ubg)
+        seconds = time.perf_counter() - began
+        stats = self.solver.stats()
+        z = np.clip(np.array(solution["x"]).ravel()[: self.problem.n_var], 0.0, 1.0)
+        status = str(stats.get("return_status", "unknown"))
+        evaluation = sum(float(stats.get(f"t_wall_{name}", 0.0)) for name in _EVALUATION_TIMERS)
+        calls = int(stats.get("n_call_nlp_f", 0))
+        return SubproblemSolution(
+            x=self.xl + span * z, status=status, success=status in CONVERGED,
+            iterations=int(stats.get("iter_count", 0)), seconds=seconds,
+            evaluation_seconds=min(evaluation, seconds), function_calls=calls,
+        )
+
+
+class SubproblemCache:
+    """One built subproblem per primary objective, created on first use."""
+
+    def __init__(self, problem: Problem, settings: IpoptSettings, verbose: bool) -> None:
+        self.problem, self.settings, self.verbose = problem, settings, verbose
+        self._built: dict[int, EpsilonConstraintSubproblem] = {}
+        self.build_seconds = 0.0
+
+    def __getitem__(self, primary: int) -> EpsilonConstraintSubproblem:
+        if primary not in self._built:
+            began = time.perf_counter()
+            self._built[primary] = EpsilonConstraintSubproblem(self.problem, primary, self.settings, self.verbose)
+            self.build_seconds += time.perf_counter() - began
+        return self._built[primary]
+
+
+def starting_points(problem: Problem, count: int, seed: int) -> NDArray[np.float64]:
+    """The reference design (clipped to the bounds) or the centre, then ``count`` Latin-hypercube points."""
+    if problem.reference_design is not None:
+        first = np.clip([problem.reference_design[n] for n in problem.variable_names], problem.xl, problem.xu)
+    else:
+        first = 0.5 * (problem.xl + problem.xu)
+    points = [np.asarray(first, float)]
+    if count:
+        sample = qmc.LatinHypercube(d=problem.n_var, seed=seed).random(count)
+        points.extend(qmc.scale(sample, problem.xl, problem.xu))
+    return np.array(points)
+
+
+def epsilon_grid(ideal: NDArray[np.float64], nadir: NDArray[np.float64], n_levels: int) -> NDArray[np.float64]:
+    """ε vectors from the nadir (loose) to the ideal (tight), one row per level, in sweep order.
+
+    The tightest level sits 10⁻⁴ of the range inside the ideal: at the ideal itself the subproblem
+    is feasible only at one point, which IPOPT reaches only to its tolerance. With more than one
+    constrained objective the grid is swept boustrophedon so that each level's neighbour — its
+    warm start — differs in one ε only.
+    """
+    fractions = np.linspace(1.0, 0.0, n_levels)
+    fractions[-1] = 1e-4
+    axes = [lo + (hi - lo) * fractions if hi > lo else np.array([hi]) for lo, hi in zip(ideal, nadir, strict=True)]
+    rows: list[tuple[float, ...]] = []
+    for index, combo in enumerate(itertools.product(*axes[:-1]) if len(axes) > 1 else [()]):
+        last = axes[-1] if index % 2 == 0 else axes[-1][::-1]
+        rows.extend((*combo, value) for value in last)
+    return np.array(rows)
+
+
+def _row(problem: Problem, step: int, phase: str, primary: int, epsilon, solution: SubproblemSolution,
+         F: NDArray[np.float64], feasible: bool) -> dict[str, object]:
+    row: dict[str, object] = {"step": step, "phase": phase, "primary": problem.objectives[primary].name}
+    signs = sense_signs([o.sense for o in problem.objectives])
+    others = [k for k in range(problem.n_obj) if k != primary]
+    for k, objective in enumerate(problem.objectives):
+        if k in others and epsilon is not None:
+            row[f"epsilon_{objective.name}"] = float(epsilon[others.index(k)] * signs[k])
+        elif k != primary or phase != "anchor":
+            row.setdefault(f"epsilon_{objective.name}", np.nan)
+    row.update({
+        "return_status": solution.status, "success": solution.success, "iterations": solution.iterations,
+        "time_s": solution.seconds, "feasible": feasible,
+    })
+    for k, objective in enumerate(problem.objectives):
+        row[objective.name] = float(F[k]) if feasible or np.isfinite(F[k]) else np.nan
+    return row
+
+
+def solve_nlp(problem: Problem, settings: NLPSettings, progress: ProgressCallback | None = None,
+              verbose: bool = False) -> Result:
+    """The ε-constraint front of ``problem`` (see the module docstring)."""
+    names = problem.objective_names
+    primary = names.index(settings.primary_objective) if settings.primary_objective else 0
+    signs = sense_signs([o.sense for o in problem.objectives])
+    cache = SubproblemCache(problem, settings, verbose)
+    starts = starting_points(problem, settings.multistart, settings.seed)
+
+    history: list[dict[str, object]] = []
+    solutions: list[tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]] = []
+    totals = {"seconds": 0.0, "evaluation": 0.0, "calls": 0}
+    partial = False
+
+    def record(phase: str, k: int, epsilon, solution: SubproblemSolution, label: str):
+        ev = problem.evaluate(solution.x[None, :])
+        feasible = bool(ev.feasible[0]) and solution.success
+        totals["seconds"] += solution.seconds
+        totals["evaluation"] += solution.evaluation_seconds
+        totals["calls"] += solution.function_calls
+        history.append(_row(problem, len(history) + 1, phase, k, epsilon, solution, ev.F[0], feasible))
+        if feasible:
+            solutions.append((solution.x, ev.F[0], ev.G[0]))
+        if progress is not None:
+            values = "  ".join(f"{n}={v:.5g}" for n, v in zip(names, ev.F[0], strict=True))
+            progress(f"{label}  {solution.status:<26} iter {solution.iterations:>4}  {values}"
+                     f"{'' if feasible else '  (left out)'}", None)
+        return feasible, ev.F[0]
+
+    try:
+        # 1. individual optima (the payoff table), each from every starting point; keep the best
+        anchors: list[NDArray[np.float64]] = []
+        payoff = np.full((problem.n_obj, problem.n_obj), np.nan)
+        for k in range(problem.n_obj):
+            best: tuple[float, NDArray[np.float64], NDArray[np.float64]] | None = None
+            for s, x0 in enumerate(starts):
+                solution = cache[k].solve(x0)
+                ok, F = record("anchor", k, None, solution, f"optimum of {names[k]} (start {s + 1}/{len(starts)})")
+                if ok and (best is None or F[k] * signs[k] < best[0]):
+                    best = (F[k] * signs[k], solution.x, F)
+            if best is None:
+                raise _NoAnchor(names[k])
+            anchors.append(best[1])
+            payoff[k] = best[2] * signs
+
+        # 2. the ε levels, warm-started along the sweep
+        others = [k for k in range(problem.n_obj) if k != primary]
+        ideal = np.array([payoff[k, k] for k in others])
+        nadir = np.array([np.max(payoff[:, k]) for k in others])
+        grid = epsilon_grid(ideal, nadir, settings.n_levels)
+        x_warm = anchors[primary]
+        for level, epsilon in enumerate(grid):
+            solution = cache[primary].solve(x_warm, epsilon)
+            label = f"ε level {level + 1}/{len(grid)}"
+            ok, _ = record("level", primary, epsilon, solution, label)
+            if not ok:
+                # one retry from each individual optimum before the level is given up
+                for x0 in anchors:
+                    retry = cache[primary].solve(x0, epsilon)
+                    ok, _ = record("retry", primary, epsilon, retry, f"{label} retry")
+                    if ok:
+                        solution = retry
+                        break
+            if ok:
+                x_warm = solution.x
+    except KeyboardInterrupt:
+        partial = True
+    except _NoAnchor as missing:
+        return _result(problem, solutions, history, totals, cache, partial=False, failed=str(missing))
+    return _result(problem, solutions, history, totals, cache, partial=partial)
+
+
+class _NoAnchor(Exception):
+    """No starting point gave a feasible individual optimum."""
+
+
+def _result(problem, solutions, history, totals, cache, *, partial: bool, failed: str | None = None) -> Result:
+    if solutions:
+        X = np.array([s[0] for s in solutions])
+        F = np.array([s[1] for s in solutions])
+        G = np.array([s[2] for s in solutions])
+        keep = non_dominated_mask(F * sense_signs([o.sense for o in problem.objectives]))
+        X, F, G = X[keep], F[keep], G[keep]
+        X, index = np.unique(X, axis=0, return_index=True)
+        F, G = F[index], G[index]
+    else:
+        X, F, G = np.zeros((0, problem.n_var)), np.zeros((0, problem.n_obj)), np.zeros((0, problem.n_constr))
+    levels = [r for r in history if r["phase"] == "level"]
+    succeeded = sum(1 for r in levels if r["return_status"] == "Solve_Succeeded")
+    if partial:
+        status, message = "interrupted", f"interrupted after {len(history)} subproblems"
+    elif failed is not None:
+        status, message = "no_feasible_anchor", (
+            f"no starting point gave a feasible optimum of {failed}; add multistart points or relax constraints")
+    else:
+        status = "completed"
+        message = (f"{len(levels)} ε levels, {succeeded} Solve_Succeeded, {len(X)} non-dominated feasible designs "
+                   f"({len(history)} subproblems)")
+    return Result(
+        X=X, F=F, G=G, history=history, success=(not partial and failed is None and len(X) > 0),
+        status=status, message=message, n_eval=int(totals["calls"]), n_gen=len(history), partial=partial,
+        timings_s={
+            "evaluation": totals["evaluation"],
+            "solver": max(totals["seconds"] - totals["evaluation"], 0.0) + cache.build_seconds,
+            "nlp_build": cache.build_seconds,
+        },
+        extra={"epsilon_levels": len(levels), "levels_solve_succeeded": succeeded},
+    )
