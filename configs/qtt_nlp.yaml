@@ -33,7 +33,7 @@ algorithm:
   multistart: 4                         # Latin-hypercube starts for each individual optimum
   seed: 1
   tol: 1.0e-8
-  max_iter: 500
+  max_iter: 200                         # IPOPT iterations per subproblem
   feasibility_margin: 1.0e-7
   options: {}                           # any IPOPT option, e.g. {hessian_approximation: limited-memory}
 

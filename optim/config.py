@@ -334,7 +334,9 @@ def describe_validation_error(
         what = f"unknown key{did_you_mean(str(loc_in_model[-1]), allowed)}"
         if allowed and not did_you_mean(str(loc_in_model[-1]), allowed):
             what += f" (expected one of: {', '.join(sorted(allowed))})"
-    elif kind in ("too_long", "too_short") or (kind == "missing" and loc_in_model and isinstance(loc_in_model[-1], int)):
+    elif kind in ("too_long", "too_short") or (
+        kind == "missing" and loc_in_model and isinstance(loc_in_model[-1], int)
+    ):
         if kind == "missing":
             keypath, loc = keypath.rsplit(".", 1)[0], loc[:-1]
         given = first.get("input") if kind != "missing" else _lookup(raw, loc_in_model[:-1])

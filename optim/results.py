@@ -136,6 +136,8 @@ def write_run(
     atomic_write_text(run_dir / PARETO_CSV, pareto_frame(problem, result).to_csv(index=False))
     history = pd.DataFrame(result.history)
     atomic_write_text(run_dir / HISTORY_CSV, history.to_csv(index=False, na_rep=""))
+    for name, rows in result.tables.items():
+        atomic_write_text(run_dir / name, pd.DataFrame(rows).to_csv(index=False, na_rep=""))
     io_seconds = time.perf_counter() - io_start
     info: dict[str, Any] = {
         "status": "interrupted" if result.partial else ("completed" if result.success else "failed"),

@@ -34,3 +34,5 @@ class Result:
     partial: bool = False
     timings_s: dict[str, float] = field(default_factory=dict)
     extra: dict[str, object] = field(default_factory=dict)
+    #: further per-step tables written beside history.csv (file name → rows)
+    tables: dict[str, list[dict[str, object]]] = field(default_factory=dict)

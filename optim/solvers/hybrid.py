@@ -1,0 +1,117 @@
+"""NSGA-II followed by IPOPT polishing of every front point.
+
+NSGA-II explores globally but stops short of the true front; IPOPT with exact derivatives converges
+to it, but only locally. Here each NSGA-II front point ``x_p`` with objectives ``F_p`` is the start
+of ``n_obj`` ε-constraint subproblems (:class:`optim.solvers.nlp.EpsilonConstraintSubproblem`):
+minimise objective i with every other objective held at or below its value at ``F_p``. A
+successful, numerically feasible solution can only be as good as or better than ``x_p``; the
+polished set is the non-dominated union of the front and those solutions, so its hypervolume is at
+least NSGA-II's against the same reference point, and both are recorded in run.json.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from optim.config import HybridSettings
+from optim.pareto import non_dominated_mask, normalised_hypervolume, reference_point, sense_signs
+from optim.problem import Problem
+from optim.solvers.base import ProgressCallback, Result
+from optim.solvers.nlp import SubproblemCache
+from optim.solvers.nsga2 import solve_nsga2
+
+#: a polished point "improves" its start when it dominates it by more than this relative amount
+IMPROVEMENT_TOLERANCE = 1e-9
+
+
+def dominates_clearly(a: np.ndarray, b: np.ndarray, tolerance: float = IMPROVEMENT_TOLERANCE) -> bool:
+    """``a`` dominates ``b`` (minimisation) beyond a relative tolerance in at least one objective."""
+    scale = np.maximum(np.abs(b), 1e-12)
+    return bool(np.all(a <= b + tolerance * scale) and np.any(a < b - tolerance * scale))
+
+
+def solve_hybrid(problem: Problem, settings: HybridSettings, progress: ProgressCallback | None = None,
+                 verbose: bool = False) -> Result:
+    """NSGA-II, then IPOPT from each front point (see the module docstring)."""
+    first = solve_nsga2(problem, settings, progress)
+    signs = sense_signs([o.sense for o in problem.objectives])
+    if first.partial or not len(first.X):
+        first.extra["polish"] = "skipped: NSGA-II found no feasible front"
+        return first
+
+    cache = SubproblemCache(problem, settings.polish, verbose)
+    rows: list[dict[str, object]] = []
+    found_X, found_F, found_G = [first.X], [first.F], [first.G]
+    improved = np.zeros(len(first.X), dtype=bool)
+    seconds = evaluation = 0.0
+    calls = 0
+    partial = False
+    try:
+        for p, (x_p, F_p) in enumerate(zip(first.X, first.F, strict=True)):
+            start_min = F_p * signs
+            for k in range(problem.n_obj):
+                others = [j for j in range(problem.n_obj) if j != k]
+                solution = cache[k].solve(x_p, start_min[others])
+                seconds += solution.seconds
+                evaluation += solution.evaluation_seconds
+                calls += solution.function_calls
+                ev = problem.evaluate(solution.x[None, :])
+                feasible = solution.success and bool(ev.feasible[0])
+                better = feasible and dominates_clearly(ev.F[0] * signs, start_min)
+                improved[p] |= better
+                if feasible:
+                    found_X.append(solution.x[None, :])
+                    found_F.append(ev.F[:1])
+                    found_G.append(ev.G[:1])
+                row: dict[str, object] = {"front_point": p, "minimised": problem.objectives[k].name}
+                for j, objective in enumerate(problem.objectives):
+                    row[f"start_{objective.name}"] = float(F_p[j])
+                for j, objective in enumerate(problem.objectives):
+                    row[objective.name] = float(ev.F[0, j]) if np.isfinite(ev.F[0, j]) else np.nan
+                row.update({"return_status": solution.status, "success": solution.success, "feasible": feasible,
+                            "improved": better, "iterations": solution.iterations, "time_s": solution.seconds})
+                rows.append(row)
+                if progress is not None:
+                    values = "  ".join(f"{o.name}={v:.5g}" for o, v in zip(problem.objectives, ev.F[0], strict=True))
+                    progress(f"polish {p + 1}/{len(first.X)} min {problem.objectives[k].name}  "
+                             f"{solution.status:<26} {values}{'  improved' if better else ''}", None)
+    except KeyboardInterrupt:
+        partial = True
+
+    X, F, G = np.vstack(found_X), np.vstack(found_F), np.vstack(found_G)
+    keep = non_dominated_mask(F * signs)
+    X, F, G = X[keep], F[keep], G[keep]
+    X, index = np.unique(X, axis=0, return_index=True)
+    F, G = F[index], G[index]
+
+    before, after = first.F * signs, F * signs
+    reference = reference_point([before, after])
+    ideal = np.min(np.vstack([before, after]), axis=0)
+    hv_before = normalised_hypervolume(before, ideal, reference)
+    hv_after = normalised_hypervolume(after, ideal, reference)
+    converged = sum(1 for r in rows if r["success"])
+    message = (f"NSGA-II front of {len(first.X)} polished by {len(rows)} IPOPT solves ({converged} converged); "
+               f"{int(improved.sum())} of {len(first.X)} points improved; hypervolume {hv_before:.6f} → {hv_after:.6f}")
+    return Result(
+        X=X, F=F, G=G, history=first.history, success=not partial, status="interrupted" if partial else "completed",
+        message=message, n_eval=first.n_eval + calls, n_gen=first.n_gen, partial=partial,
+        timings_s={
+            "evaluation": first.timings_s["evaluation"] + evaluation,
+            "solver": first.timings_s["solver"] + max(seconds - evaluation, 0.0) + cache.build_seconds,
+            "nsga2": sum(first.timings_s.values()),
+            "polish": seconds + cache.build_seconds,
+        },
+        extra={
+            **first.extra,
+            "hypervolume_nsga2": hv_before,
+            "hypervolume_polished": hv_after,
+            "hypervolume_comparison_reference_point": (reference * signs).tolist(),
+            "hypervolume_comparison_ideal_point": (ideal * signs).tolist(),
+            "front_size_nsga2": int(len(first.X)),
+            "points_improved": int(improved.sum()),
+            "fraction_improved": float(improved.mean()),
+            "polish_solves": len(rows),
+            "polish_converged": converged,
+        },
+        tables={"polish.csv": rows},
+    )
