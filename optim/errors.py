@@ -9,6 +9,7 @@ traceback.
 from __future__ import annotations
 
 import difflib
+import math
 from collections.abc import Iterable
 
 EXIT_OK = 0
@@ -30,6 +31,18 @@ class InputError(Exception):
 
 class ConfigError(InputError):
     """A config file (or a ``--set`` override) that does not validate."""
+
+
+def finite_number(value: object, where: str, unit: str = "") -> float:
+    """``value`` as a finite float, or an InputError ``"<where>: got …, expected a (finite) number [in unit]"``."""
+    in_unit = f" in {unit}" if unit else ""
+    try:
+        number = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise InputError(f"{where}: got {value!r}, expected a number{in_unit}") from None
+    if not math.isfinite(number):
+        raise InputError(f"{where}: got {value!r}, expected a finite number{in_unit}")
+    return number
 
 
 def did_you_mean(word: str, choices: Iterable[str]) -> str:

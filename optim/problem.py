@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from pydantic import BaseModel, ValidationError
 
 from optim.config import StrictModel, describe_validation_error
-from optim.errors import ConfigError, InputError, did_you_mean, one_of
+from optim.errors import ConfigError, InputError, did_you_mean, finite_number, one_of
 
 #: Constraint value given to a design whose model could not be evaluated at all (degenerate
 #: geometry: coincident joints, a singular matrix). Finite, so solvers rank such designs as badly
@@ -279,13 +279,7 @@ class Problem(ABC):
             raise InputError(f"{where}: missing variable{'s' if len(missing) > 1 else ''} {', '.join(missing)}")
         out: dict[str, float] = {}
         for v in self.variables:
-            value = design[v.name]
-            try:
-                value = float(value)
-            except (TypeError, ValueError):
-                raise InputError(f"{where}: {v.name}: got {value!r}, expected a number in {v.unit}") from None
-            if not np.isfinite(value):
-                raise InputError(f"{where}: {v.name}: got {value}, expected a finite number in {v.unit}")
+            value = finite_number(design[v.name], f"{where}: {v.name}", v.unit)
             if check_bounds and not (v.lower <= value <= v.upper):
                 raise InputError(
                     f"{where}: {v.name}: got {value:g}, expected a value within its bounds "

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from optim.errors import InputError
+from optim.errors import InputError, finite_number
 
 
 def read_csv_table(path: Path, label: str) -> pd.DataFrame:
@@ -64,12 +64,5 @@ def numeric_columns(
     out = np.empty((len(selected), len(names)))
     for j, name in enumerate(names):
         for k, i in enumerate(selected):
-            cell = frame[name].iloc[i]
-            try:
-                value = float(cell)
-            except (TypeError, ValueError):
-                raise InputError(f"{label}, row {i}: {name}: got {cell!r}, expected a number") from None
-            if not np.isfinite(value):
-                raise InputError(f"{label}, row {i}: {name}: got {cell!r}, expected a finite number")
-            out[k, j] = value
+            out[k, j] = finite_number(frame[name].iloc[i], f"{label}, row {i}: {name}")
     return out

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from helpers import cli_error
 
 from optim.cli import build_parser, main
 from optim.errors import EXIT_BAD_INPUT, EXIT_OK
@@ -56,19 +57,6 @@ def cli_ok(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
     assert code == EXIT_OK, captured.err
     assert captured.err == ""
     return captured.out
-
-
-def cli_error(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
-    """Run the CLI in-process, check the bad-input contract and return the message after ``error: ``."""
-    code = main(argv)
-    captured = capsys.readouterr()
-    assert code == EXIT_BAD_INPUT, captured
-    assert captured.out == ""
-    assert "Traceback" not in captured.err
-    lines = captured.err.splitlines()
-    assert len(lines) == 1, captured.err
-    assert lines[0].startswith("error: ")
-    return lines[0][len("error: "):]
 
 
 # ------------------------------------------------------------------------------------------------

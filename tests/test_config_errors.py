@@ -18,10 +18,11 @@ from typing import Any
 
 import pytest
 import yaml
+from helpers import cli_error
 
 from optim.cli import main
 from optim.config import AlgorithmSettings, load_config
-from optim.errors import EXIT_BAD_INPUT, ConfigError, InputError
+from optim.errors import ConfigError, InputError
 from problems.qtt import QTTDimensionalProblem
 
 REPO = Path(__file__).resolve().parents[1]
@@ -85,19 +86,6 @@ def write_yaml(tmp_path: Path, data: Any, name: str = "config.yaml") -> Path:
     path = tmp_path / name
     path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
     return path
-
-
-def cli_error(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
-    """Run the CLI in-process, check the bad-input contract and return the message after ``error: ``."""
-    code = main(argv)
-    captured = capsys.readouterr()
-    assert code == EXIT_BAD_INPUT, captured
-    assert captured.out == ""
-    assert "Traceback" not in captured.err
-    lines = captured.err.splitlines()
-    assert len(lines) == 1, captured.err
-    assert lines[0].startswith("error: ")
-    return lines[0][len("error: "):]
 
 
 # ------------------------------------------------------------------------------------------------
