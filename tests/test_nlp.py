@@ -217,3 +217,18 @@ def test_max_of_terms_broadcasts_per_design_terms():
     a = np.array([1.0, 5.0])
     b = np.array([[0.0, 2.0], [7.0, 1.0]])
     np.testing.assert_array_equal(max_of_terms([a, b], 2), [2.0, 7.0])
+
+
+@pytest.mark.parametrize(("option", "reason"), [
+    ("algorithm.options.bogus_opt=3", "got 3, IPOPT refuses it (No such IPOPT option: bogus_opt)"),
+    ("algorithm.options.hessian_approximation=bogus",
+     "got 'bogus', IPOPT refuses it (Invalid options were detected by Ipopt.)"),
+])
+def test_ipopt_options_are_checked_before_any_run(tmp_path, capsys, option, reason):
+    """A pass-through IPOPT option IPOPT does not accept is bad input: one line, exit 2, no run directory."""
+    out = tmp_path / "never"
+    code = main(["run", str(ROOT / "configs" / "qtt_nlp.yaml"), "--out", str(out), "--set", option])
+    assert code == 2
+    key = option.split("=")[0]
+    assert capsys.readouterr().err.strip() == f"error: {ROOT / 'configs' / 'qtt_nlp.yaml'}: {key}: {reason}"
+    assert not out.exists()

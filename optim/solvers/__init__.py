@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
+import sys
+
 from optim.config import LoadedConfig
 from optim.errors import ConfigError, did_you_mean, one_of
 from optim.problem import Problem
@@ -43,12 +47,51 @@ def check_compatible(loaded: LoadedConfig) -> None:
                 f"{source}: problem.objectives: got '{objective.name}', which is not differentiable and the "
                 f"'{settings.name}' solver needs smooth objectives; expected its smooth form '{alternative}'"
             )
+    ipopt = settings.polish if settings.name == "hybrid" else settings
+    keypath = "algorithm.polish.options" if settings.name == "hybrid" else "algorithm.options"
+    check_ipopt_options(ipopt.options, f"{source}: {keypath}")
     primary = getattr(settings, "primary_objective", None)
     if primary is not None and primary not in problem.objective_names:
         raise ConfigError(
             f"{source}: algorithm.primary_objective: got '{primary}', expected one of the active objectives "
             f"{one_of(problem.objective_names)}{did_you_mean(primary, problem.objective_names)}"
         )
+
+
+@contextlib.contextmanager
+def native_output_silenced():
+    """Send what compiled code writes to file descriptors 1 and 2 to /dev/null for a moment."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = [os.dup(1), os.dup(2)]
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 1)
+        os.dup2(devnull, 2)
+        yield
+    finally:
+        os.dup2(saved[0], 1)
+        os.dup2(saved[1], 2)
+        for fd in (*saved, devnull):
+            os.close(fd)
+
+
+def check_ipopt_options(options: dict[str, object], where: str) -> None:
+    """Let IPOPT itself vet pass-through options on a one-variable NLP, so a typo fails before any run."""
+    import re
+
+    import casadi as ca
+
+    x = ca.MX.sym("x")
+    for name, value in options.items():
+        try:
+            with native_output_silenced():  # IPOPT prints its option help to the C stdout
+                ca.nlpsol("option_check", "ipopt", {"x": x, "f": x * x},
+                          {f"ipopt.{name}": value, "ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False})
+        except RuntimeError as exc:
+            reason = str(exc).strip().splitlines()[-1]
+            reason = re.sub(r"^.*?\.cpp:\d+: ", "", reason)
+            raise ConfigError(f"{where}.{name}: got {value!r}, IPOPT refuses it ({reason})") from None
 
 
 __all__ = ["Result", "check_compatible", "solve"]
