@@ -167,6 +167,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     started = time.time()
     loaded, problem = _load(args, [f"algorithm.seed={args.seed}"] if args.seed is not None else [])
     config = loaded.config
+    if problem.n_var == 0:
+        raise InputError(f"{loaded.path}: problem '{problem.name}' has no design variables, so there is nothing to "
+                         f"optimise; use `optim analyze {loaded.path}` or `optim evaluate {loaded.path}`")
     run_dir = new_run_directory(Path(config.output.root), loaded.run_name, args.out)
     resolved = resolved_config_yaml(loaded, problem)
     atomic_write_text(run_dir / CONFIG_YAML, resolved)
@@ -244,6 +247,8 @@ def choose_design(args: argparse.Namespace, problem, loaded) -> tuple[dict[str, 
         raise InputError("--design and --from-csv: give one of them, not both")
     if args.row is not None and args.from_csv is None:
         raise InputError("--row: needs --from-csv FILE")
+    if problem.n_var == 0 and args.design is None and args.from_csv is None:
+        return {}, f"{loaded.path} (no design variables)"
     if args.design is not None:
         return problem.check_design(parse_design_argument(args.design), "--design"), "--design"
     if args.from_csv is not None:
@@ -272,7 +277,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
             "feasible": feasible,
         }, indent=2))
         return EXIT_OK
-    width = max(len(n) for n in [*design, *objectives, *constraints])
+    width = max(len(n) for n in [*design, *objectives, *constraints, "-"])
     print(f"design ({source}):")
     for name, value in design.items():
         print(f"  {name:<{width}}  {value:.6g}")
@@ -306,6 +311,8 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     for path, description in written.items():
         print(f"  wrote {path}: {description}")
 
+    if problem.n_var == 0:
+        return EXIT_OK  # an analysis problem has no front to stand against
     objectives, _, feasible = problem.evaluate_design(design)
     run = latest_run(Path(loaded.config.output.root), loaded.run_name)
     if run is None:

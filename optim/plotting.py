@@ -50,3 +50,24 @@ def line_figure(
     ax.legend(ncol=3, fontsize="small")
     save_figure(fig, path)
     plt.close(fig)
+
+
+def correlation_figure(path: Path, gammas: NDArray[np.float64], sigma: NDArray[np.float64], unit: str,
+                       *, title: str) -> None:
+    """Schwab's Figures 2–3: translational (top) and rotational (bottom) r.m.s. errors against γ."""
+    plt = _figure()
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
+    for k, label in enumerate(["x_D", "y_D", "z_D"]):
+        top.plot(gammas, sigma[:, k], ["-", "--", "-."][k], label=f"σ {label}")
+    for k, label in enumerate(["θx", "θy", "θz"]):
+        bottom.plot(gammas, sigma[:, 3 + k], ["-", "--", "-."][k], label=f"σ {label}")
+    top.set_ylabel(f"translational error [{unit}]")
+    bottom.set_ylabel("rotational error [arcsec]")
+    bottom.set_xlabel("correlation coefficient γ (y-actuators 1–3, x-actuators 4–5)")
+    for ax in (top, bottom):
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="small")
+        ax.set_ylim(bottom=0)
+    top.set_title(title, fontsize="medium")
+    save_figure(fig, path)
+    plt.close(fig)

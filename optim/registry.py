@@ -6,7 +6,7 @@ import importlib
 from typing import TYPE_CHECKING
 
 from optim.config import source_of
-from optim.errors import ConfigError, did_you_mean, one_of
+from optim.errors import ConfigError, did_you_mean
 from optim.problem import Problem
 
 if TYPE_CHECKING:
@@ -15,6 +15,7 @@ if TYPE_CHECKING:
 #: short name → "module:Class". Importing is deferred so that `optim list` stays fast.
 PROBLEMS: dict[str, str] = {
     "qtt": "problems.qtt:QTTDimensionalProblem",
+    "gbt": "problems.gbt:GBTPositionerProblem",
 }
 
 
@@ -24,8 +25,8 @@ def resolve_problem_class(name: str, source: str = "<config>") -> type[Problem]:
     if target is None:
         if ":" not in name:
             raise ConfigError(
-                f"{source}: problem.name: got '{name}', expected one of {one_of(PROBLEMS)} or a "
-                f"'module:Class' path{did_you_mean(name, PROBLEMS)}"
+                f"{source}: problem.name: got '{name}', expected a registered problem "
+                f"({', '.join(repr(p) for p in PROBLEMS)}) or a 'module:Class' path{did_you_mean(name, PROBLEMS)}"
             )
         target = name
     module_name, _, class_name = target.partition(":")

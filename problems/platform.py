@@ -40,7 +40,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from optim.config import Int, Range, StrictModel
+from optim.config import Float, Int, Range, StrictModel
 from optim.ops import NUMPY
 
 N_LEGS = 6
@@ -100,15 +100,34 @@ def homogenised_jacobian(G: ca.SX, characteristic_length: ca.SX) -> ca.SX:
     return ca.horzcat(J[:, 0:3], J[:, 3:6] / characteristic_length)
 
 
-def frobenius_condition(J: ca.SX) -> ca.SX:
+def frobenius_condition(J: ca.SX, J_inv: ca.SX | None = None) -> ca.SX:
     """Smooth condition measure ``‖J‖_F·‖J⁻¹‖_F / n`` of a square matrix (1 for an orthogonal J).
 
     Unlike the 2-norm condition number σ_max/σ_min it is differentiable wherever J is regular, so
-    the NLP can use it; ``κ₂/n ≤ κ_F ≤ κ₂``.
+    the NLP can use it; ``κ₂/n ≤ κ_F ≤ κ₂``. Pass ``J_inv`` when it is already at hand.
     """
     n = J.shape[0]
-    inverse = ca.solve(J, ca.SX.eye(n)) if isinstance(J, ca.SX) else ca.inv(J)
-    return ca.norm_fro(J) * ca.norm_fro(inverse) / n
+    if J_inv is None:
+        J_inv = ca.solve(J, ca.SX.eye(n)) if isinstance(J, ca.SX) else ca.inv(J)
+    return ca.norm_fro(J) * ca.norm_fro(J_inv) / n
+
+
+def pose_error_sigma(J_inv: ca.SX, covariance: ca.SX) -> ca.SX:
+    """Standard deviations of the pose components from actuator length errors (Schwab 1992, eq 6–8).
+
+    The pose error covariance is ``J⁺ V J⁺ᵀ`` for actuator covariance ``V``; the result is the
+    square root of its diagonal (a column of 6). Smooth wherever J is regular.
+    """
+    return ca.sqrt(ca.diag(J_inv @ covariance @ J_inv.T))
+
+
+def worst_case_pose_error(J_inv: ca.SX, max_error: ca.SX) -> ca.SX:
+    """Worst-case pose component errors ``|J⁺|·e_max`` for actuator errors bounded by ``e_max`` (Schwab eq 10).
+
+    Each component's worst case is realised by the actuator errors ``e_max·sign(J⁺_ij)``. Not
+    differentiable where an entry of J⁺ changes sign (the absolute value), so NSGA-II only.
+    """
+    return ca.mtimes(ca.fabs(J_inv), ca.DM.ones(J_inv.shape[1], 1)) * max_error
 
 
 def balancing_leg_forces(G: ca.SX, wrench: ca.SX) -> ca.SX:
@@ -169,6 +188,52 @@ def platform_function() -> ca.Function:
         ["B", "P", "q", "R", "L", "w"],
         ["lengths", "G", "J_h", "forces"],
     )
+
+
+# ---------------------------------------------------------------------------------------------
+# actuator error model (Schwab 1992, eq 9) — numpy, built once per config
+
+#: arc seconds per radian
+ARCSEC_PER_RAD = 180.0 * 3600.0 / np.pi
+
+
+class CorrelationGroup(StrictModel):
+    """Actuators whose length errors are correlated with one coefficient γ (Schwab eq 9)."""
+
+    actuators: list[Int] = Field(min_length=2, description="actuator numbers, 1-based")
+    gamma: Float = Field(default=0.0, ge=0.0, lt=1.0, description="correlation coefficient")
+
+
+def actuator_covariance(
+    sigma: NDArray[np.float64], groups: list[CorrelationGroup] | None = None
+) -> NDArray[np.float64]:
+    """Covariance of the actuator length errors: σ_i on the diagonal, γ·σ_i·σ_j within each group.
+
+    Schwab's eq (9) is printed with a row missing; its text gives the structure used here:
+    γ12 = γ13 = γ23 couple the y-actuators 1–3, γ45 the x-actuators 4–5, actuator 6 is uncorrelated.
+    """
+    sigma = np.asarray(sigma, dtype=float)
+    correlation = np.eye(sigma.size)
+    for group in groups or []:
+        members = [a - 1 for a in group.actuators]
+        for i in members:
+            for j in members:
+                if i != j:
+                    correlation[i, j] = group.gamma
+    return correlation * np.outer(sigma, sigma)
+
+
+def sign_patterns(J_inv: NDArray[np.float64], relative_zero: float = 1e-9) -> list[str]:
+    """For each pose component, the actuator error signs that realise its worst case (Schwab §3).
+
+    ``'+'``/``'-'`` per actuator, ``'±'`` where the entry of J⁺ is zero to ``relative_zero`` of its
+    row's largest entry (either sign gives the same error). The negated pattern is equally bad.
+    """
+    patterns = []
+    for row in np.asarray(J_inv, dtype=float):
+        scale = np.max(np.abs(row)) or 1.0
+        patterns.append("".join("±" if abs(v) <= relative_zero * scale else ("+" if v > 0 else "-") for v in row))
+    return patterns
 
 
 # ---------------------------------------------------------------------------------------------

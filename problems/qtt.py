@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from functools import cached_property
+from typing import Literal
 
 import casadi as ca
 import numpy as np
@@ -32,7 +33,10 @@ from optim.errors import ConfigError
 from optim.ops import CASADI, NUMPY
 from optim.problem import Constraint, Objective, Problem, Variable, max_of_terms
 from problems.platform import (
+    ARCSEC_PER_RAD,
+    CorrelationGroup,
     PlatformWorkspace,
+    actuator_covariance,
     balancing_leg_forces,
     condition_numbers,
     elevation_peaks,
@@ -40,8 +44,10 @@ from problems.platform import (
     gravity_wrench_basis,
     homogenised_jacobian,
     leg_geometry,
+    pose_error_sigma,
     rotation_zyx,
     static_matrix,
+    worst_case_pose_error,
 )
 
 MM = 1e-3  # m per mm
@@ -62,6 +68,9 @@ VARIABLES = (
     Variable("alpha_6_deg", 5.0, 90.0, "deg", "angle of P5/P6 from the −x axis", "α6"),
 )
 VARIABLE_NAMES = tuple(v.name for v in VARIABLES)
+#: length of the CasADi function's parameter vector ``p`` (see :func:`design_pose_function`)
+N_PARAMETERS = 44
+UM = 1e-6  # m per µm
 #: config units (mm, deg) → SI (m, rad), per variable
 SI_SCALE = np.array([MM] * 4 + [np.pi / 180.0] * 6)
 
@@ -91,6 +100,16 @@ class QTTParameters(StrictModel):
     leg_length_ratio: tuple[Float, Float] = Field(
         default=(2.0 / 3.0, 4.0 / 3.0), description="allowed leg length over its zero-pose length (§5.1.1)"
     )
+    actuator_sigma_um: Float = Field(
+        default=10.0, gt=0, description="r.m.s. actuator length error, for the accuracy objectives (the paper "
+                                        "gives none; 10 µm is typical of a ball-screw actuator)")
+    actuator_max_error_um: Float = Field(default=30.0, gt=0, description="bound on each actuator's error (3σ)")
+    actuator_correlation_groups: list[CorrelationGroup] = Field(
+        default_factory=list, description="groups of legs with correlated errors (Schwab eq 9); none by default")
+    accuracy_rotation_axes: list[Literal["x", "y", "z"]] = Field(
+        default=["x", "y"], min_length=1,
+        description="rotations counted by the rotational error objectives; z is left out because the "
+                    "sub-reflector is axisymmetric (§2)")
     condition_number_limit: Float = Field(
         default=1.0e3, gt=1, description="worst homogenised condition number above which a design is rejected"
     )
@@ -142,17 +161,21 @@ def design_pose_function() -> ca.Function:
     """The QTT model of one design at one pose — the single source of its formulas (DESIGN.md §3).
 
     Inputs (SI): ``x`` (10: r_B1, r_B2, h_B, h_PB [m], α1…α6 [rad]); ``pose`` (6: offsets x, y, z [m]
-    from the zero pose and Euler angles α, β, γ [rad], R = Rz·Ry·Rx); ``p`` (7: r_P [m],
-    characteristic length [m], mass [kg], g [m/s²], centre of mass in the platform frame [m]).
+    from the zero pose and Euler angles α, β, γ [rad], R = Rz·Ry·Rx); ``p`` (44: r_P [m],
+    characteristic length [m], mass [kg], g [m/s²], centre of mass in the platform frame [m],
+    actuator error bound [m], actuator error covariance V [m², 6×6 column-major]).
 
     Outputs: ``length_ratio`` (6) leg length over its zero-pose length; ``forces`` (6×2) leg
     forces [N] per unit cos φ and sin φ, so that f(φ) = forces[:,0] cos φ + forces[:,1] sin φ;
-    ``J_h`` (6×6) the homogenised Jacobian; ``kappa_F`` its Frobenius condition measure.
+    ``J_h`` (6×6) the homogenised Jacobian; ``kappa_F`` its Frobenius condition measure;
+    ``pose_sigma`` (6) and ``pose_worst`` (6) the r.m.s. and worst-case pose errors [m, rad] from
+    actuator errors (Schwab 1992 eq 8–10 through J⁻¹ = (Gᵀ)⁻¹; rotations about the base axes).
     """
     x = ca.SX.sym("x", 10)
     pose = ca.SX.sym("pose", 6)
-    p = ca.SX.sym("p", 7)
+    p = ca.SX.sym("p", N_PARAMETERS)
     r_P, length, mass, gravity, com = p[0], p[1], p[2], p[3], p[4:7]
+    max_error, covariance = p[7], ca.reshape(p[8:44], 6, 6)
     B, P = attachment_points(x, r_P)
     zero_position = ca.vertcat(0, 0, x[3])
     lengths_0, _, _ = leg_geometry(B, P, zero_position, ca.SX.eye(3))
@@ -161,12 +184,16 @@ def design_pose_function() -> ca.Function:
     G = static_matrix(units, arms)
     forces = balancing_leg_forces(G, gravity_wrench_basis(mass, gravity, R @ com))
     J_h = homogenised_jacobian(G, length)
+    J_h_inv = ca.solve(J_h, ca.SX.eye(6))
+    # J_h = J·diag(1, 1, 1, 1/L, 1/L, 1/L), so J⁻¹ is J_h⁻¹ with its rotational rows divided by L
+    J_inv = ca.vertcat(J_h_inv[0:3, :], J_h_inv[3:6, :] / length)
     return ca.Function(
         "qtt_design_pose",
         [x, pose, p],
-        [(lengths / lengths_0).T, forces, J_h, frobenius_condition(J_h)],
+        [(lengths / lengths_0).T, forces, J_h, frobenius_condition(J_h, J_h_inv),
+         pose_error_sigma(J_inv, covariance), worst_case_pose_error(J_inv, max_error)],
         ["x", "pose", "p"],
-        ["length_ratio", "forces", "J_h", "kappa_F"],
+        ["length_ratio", "forces", "J_h", "kappa_F", "pose_sigma", "pose_worst"],
     )
 
 
@@ -217,9 +244,21 @@ class QTTDimensionalProblem(Problem):
                   "worst 2-norm condition number of the homogenised Jacobian over the workspace"),
         Objective("max_condition_number_frobenius", "min", "1",
                   "worst Frobenius condition measure ‖J‖_F‖J⁻¹‖_F/6 of the homogenised Jacobian (smooth)"),
+        Objective("rms_position_error_um", "min", "µm",
+                  "largest r.m.s. error of x, y or z over the workspace for actuator_sigma_um (smooth)"),
+        Objective("rms_rotation_error_arcsec", "min", "arcsec",
+                  "largest r.m.s. error of the accuracy_rotation_axes rotations over the workspace (smooth)"),
+        Objective("worst_position_error_um", "min", "µm",
+                  "largest worst-case x, y or z error for actuator errors within ±actuator_max_error_um"),
+        Objective("worst_rotation_error_arcsec", "min", "arcsec",
+                  "largest worst-case rotation error (accuracy_rotation_axes) for errors within the bound"),
     )
     default_objectives = ("max_leg_force_kN", "max_condition_number")  # eq (17), (18)
-    non_smooth_objectives = {"max_condition_number": "max_condition_number_frobenius"}
+    non_smooth_objectives = {
+        "max_condition_number": "max_condition_number_frobenius",
+        "worst_position_error_um": "rms_position_error_um",
+        "worst_rotation_error_arcsec": "rms_rotation_error_arcsec",
+    }
     constraint_specs = (
         Constraint("leg_length_min", "every leg at least leg_length_ratio[0] of its zero-pose length"),
         Constraint("leg_length_max", "every leg at most leg_length_ratio[1] of its zero-pose length"),
@@ -262,10 +301,16 @@ class QTTDimensionalProblem(Problem):
     def parameter_vector(self) -> NDArray[np.float64]:
         """The function's ``p`` input (SI)."""
         par = self.parameters
+        covariance = actuator_covariance(np.full(6, par.actuator_sigma_um * UM), par.actuator_correlation_groups)
         return np.array([
             par.r_P_mm * MM, self.characteristic_length_m, par.payload_mass_kg, par.gravity_m_s2,
-            *(np.array(par.centre_of_mass_mm) * MM),
+            *(np.array(par.centre_of_mass_mm) * MM), par.actuator_max_error_um * UM,
+            *covariance.ravel(order="F"),
         ])
+
+    @property
+    def _rotation_rows(self) -> list[int]:
+        return [3 + "xyz".index(axis) for axis in self.parameters.accuracy_rotation_axes]
 
     @staticmethod
     def design_vector_si(X: Mapping[str, NDArray[np.float64]]) -> NDArray[np.float64]:
@@ -279,14 +324,18 @@ class QTTDimensionalProblem(Problem):
         poses = self.poses if poses is None else poses
         designs = self.design_vector_si(X)
         pair_x, pair_pose = expand_pairs(designs, poses)
-        ratio, forces, jac, kappa_f = self._batch(pair_x, pair_pose, self.parameter_vector)
+        ratio, forces, jac, kappa_f, sigma, worst = self._batch(pair_x, pair_pose, self.parameter_vector)
         n = designs.shape[0]
+        sigma, worst = reshape_pairs(sigma[:, :, 0], n), reshape_pairs(worst[:, :, 0], n)
+        rows = self._rotation_rows
         return {
             "length_ratio": reshape_pairs(ratio[:, :, 0], n),
             "force_cos_N": reshape_pairs(forces[:, :, 0], n),
             "force_sin_N": reshape_pairs(forces[:, :, 1], n),
             "jacobian_h": reshape_pairs(jac, n),
             "kappa_F": reshape_pairs(kappa_f[:, 0, 0], n),
+            "position_sigma_m": sigma[..., :3], "rotation_sigma_rad": sigma[..., rows],
+            "position_worst_m": worst[..., :3], "rotation_worst_rad": worst[..., rows],
         }
 
     def _terms(self, raw, X, xp):
@@ -303,6 +352,10 @@ class QTTDimensionalProblem(Problem):
         objectives = {
             "max_leg_force_kN": [push * KN, pull * KN],
             "max_condition_number_frobenius": [raw["kappa_F"]],
+            "rms_position_error_um": [raw["position_sigma_m"] / UM],
+            "rms_rotation_error_arcsec": [raw["rotation_sigma_rad"] * ARCSEC_PER_RAD],
+            "worst_position_error_um": [raw["position_worst_m"] / UM],
+            "worst_rotation_error_arcsec": [raw["rotation_worst_rad"] * ARCSEC_PER_RAD],
         }
         constraints = {
             "leg_length_min": [1.0 - raw["length_ratio"] / rmin],
@@ -342,12 +395,16 @@ class QTTDimensionalProblem(Problem):
         design = ca.vertcat(*[X[n] for n in VARIABLE_NAMES]) * ca.DM(SI_SCALE)
         m = len(self.poses)
         mapped = self.point_function.map(m, "thread", default_threads())
-        ratio, forces, jac, kappa_f = mapped(ca.repmat(design, 1, m), ca.DM(self.poses.T), self.parameter_vector)
+        ratio, forces, jac, kappa_f, sigma, worst = mapped(
+            ca.repmat(design, 1, m), ca.DM(self.poses.T), self.parameter_vector)
+        rows = self._rotation_rows
         raw = {
             "length_ratio": ratio,
             "force_cos_N": forces[:, list(range(0, 2 * m, 2))],
             "force_sin_N": forces[:, list(range(1, 2 * m, 2))],
             "kappa_F": kappa_f,
+            "position_sigma_m": sigma[0:3, :], "rotation_sigma_rad": sigma[rows, :],
+            "position_worst_m": worst[0:3, :], "rotation_worst_rad": worst[rows, :],
         }
         objective_terms, constraint_terms = self._terms(raw, X, CASADI)
         return (

@@ -111,7 +111,7 @@ def test_symbolic_and_numeric_paths_agree(problem):
     f = problem.point_function
     x = ca.MX.sym("x", 10)
     pose = ca.MX.sym("pose", 6)
-    ratio, forces, jac, _ = f(x, pose, problem.parameter_vector)
+    ratio, forces, jac, *_ = f(x, pose, problem.parameter_vector)
     symbolic = ca.Function("sym", [x, pose], [ratio, forces, jac])
     design = problem.design_vector_si({k: np.array([v]) for k, v in TABLE_3_DESIGN.items()})[0]
     raw = problem.evaluate_poses({k: np.array([v]) for k, v in TABLE_3_DESIGN.items()})

@@ -35,6 +35,8 @@ def solve(problem: Problem, settings, progress: ProgressCallback | None = None, 
 def check_compatible(loaded: LoadedConfig) -> None:
     """Refuse a config whose solver cannot handle its problem, naming what to use instead."""
     settings, problem, source = loaded.config.algorithm, loaded.problem, loaded.path
+    if problem.n_var == 0:
+        return  # an analysis problem: `run` refuses it (optim.cli), evaluate/analyze need no solver
     if settings.name not in GRADIENT_SOLVERS:
         return
     if not hasattr(problem, "symbolic_terms"):
