@@ -20,6 +20,8 @@ from problems.qtt import QTTDimensionalProblem
 
 ROOT = Path(__file__).resolve().parents[1]
 SMOOTH = ["max_leg_force_kN", "max_condition_number_frobenius"]
+#: every smooth QTT objective: the derivative and agreement tests cover them all
+ALL_SMOOTH = [*SMOOTH, "rms_position_error_um", "rms_rotation_error_arcsec"]
 
 
 class TwoParabolas(Problem):
@@ -52,7 +54,7 @@ class TwoParabolas(Problem):
 
 @pytest.fixture(scope="module")
 def qtt() -> QTTDimensionalProblem:
-    return QTTDimensionalProblem(objectives=SMOOTH)
+    return QTTDimensionalProblem(objectives=ALL_SMOOTH)
 
 
 def random_designs(problem: Problem, n: int, seed: int) -> np.ndarray:
@@ -176,7 +178,7 @@ def test_nlp_on_qtt_converges_and_its_front_is_feasible(tmp_path, qtt):
     assert (levels["return_status"] == "Solve_Succeeded").mean() >= 0.9
     assert info["levels_solve_succeeded"] >= 0.9 * info["epsilon_levels"]
     front = pd.read_csv(tmp_path / "nlp" / "pareto.csv")
-    again = qtt.evaluate(front[qtt.variable_names].to_numpy())
+    again = QTTDimensionalProblem(objectives=SMOOTH).evaluate(front[qtt.variable_names].to_numpy())
     assert np.all(again.feasible)
     np.testing.assert_allclose(again.F, front[SMOOTH].to_numpy(), rtol=1e-12)
 
@@ -200,6 +202,20 @@ def test_nlp_refuses_a_non_smooth_objective(capsys):
         f"error: {ROOT / 'configs' / 'qtt_nlp.yaml'}: problem.objectives: got 'max_condition_number', which is "
         "not differentiable and the 'nlp' solver needs smooth objectives; expected its smooth form "
         "'max_condition_number_frobenius'"
+    )
+
+
+@pytest.mark.parametrize(("objective", "smooth"), [
+    ("worst_rotation_error_arcsec", "rms_rotation_error_arcsec"),
+    ("worst_position_error_um", "rms_position_error_um"),
+])
+def test_nlp_refuses_worst_case_errors_and_names_the_rms_form(capsys, objective, smooth):
+    """|J⁻¹|·e_max is not differentiable (absolute values): the NLP is pointed at the r.m.s. error."""
+    config = ROOT / "configs" / "qtt_nlp.yaml"
+    assert main(["evaluate", str(config), "--set", f"problem.objectives=[max_leg_force_kN,{objective}]"]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"error: {config}: problem.objectives: got '{objective}', which is not differentiable and the 'nlp' solver "
+        f"needs smooth objectives; expected its smooth form '{smooth}'"
     )
 
 
