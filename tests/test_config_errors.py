@@ -284,7 +284,8 @@ def test_bad_value_names_key_path_value_and_expectation(tmp_path, capsys, qtt_ra
 PROBLEM_SECTION_CASES = [
     pytest.param(
         [("problem.name", "qt")],
-        "{path}: problem.name: got 'qt', expected a registered problem ('qtt', 'gbt') or a 'module:Class' path; did you mean 'qtt'?",
+        "{path}: problem.name: got 'qt', expected a registered problem ('qtt', 'gbt') or a 'module:Class' path; "
+        "did you mean 'qtt'?",
         id="unknown-problem-name",
     ),
     pytest.param(
@@ -474,7 +475,8 @@ OVERRIDE_VALUE_CASES = [
     ),
     pytest.param(
         "problem.name=qt",
-        "problem.name: got 'qt', expected a registered problem ('qtt', 'gbt') or a 'module:Class' path; did you mean 'qtt'?",
+        "problem.name: got 'qt', expected a registered problem ('qtt', 'gbt') or a 'module:Class' path; "
+        "did you mean 'qtt'?",
         id="unknown-problem-name",
     ),
     pytest.param(
