@@ -31,7 +31,7 @@ from typing import Literal
 import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
-from pydantic import Field, field_validator, model_validator
+from pydantic import Field, field_validator
 
 from optim.batch import BatchFunction
 from optim.config import Float, Int, StrictModel
@@ -40,6 +40,7 @@ from problems.platform import (
     ARCSEC_PER_RAD,
     N_LEGS,
     CorrelationGroup,
+    CorrelationGroups,
     actuator_covariance,
     pose_error_sigma,
     sign_patterns,
@@ -99,7 +100,7 @@ class GBTParameters(StrictModel):
     )
     actuator_sigma: Float = Field(default=0.00075, gt=0, description="r.m.s. actuator length error (length unit)")
     max_actuator_error: Float = Field(default=0.00225, gt=0, description="bound on each actuator error (length unit)")
-    correlation_groups: list[CorrelationGroup] = Field(
+    correlation_groups: CorrelationGroups = Field(
         default_factory=lambda: [CorrelationGroup(actuators=[1, 2, 3]), CorrelationGroup(actuators=[4, 5])])
     correlation_sweep_max: Float = Field(default=0.99, gt=0, lt=1)
     correlation_sweep_steps: Int = Field(default=100, ge=2, le=10_000)
@@ -113,16 +114,6 @@ class GBTParameters(StrictModel):
             raise ValueError(f"expected distinct configuration names, got {names}")
         return value
 
-    @model_validator(mode="after")
-    def _groups_disjoint(self) -> GBTParameters:
-        seen: set[int] = set()
-        for group in self.correlation_groups:
-            for actuator in group.actuators:
-                if not 1 <= actuator <= N_LEGS or actuator in seen:
-                    raise ValueError(f"correlation_groups: actuator {actuator} is out of 1…6 or in two groups; "
-                                     "expected disjoint groups of actuators 1…6")
-                seen.add(actuator)
-        return self
 
 
 def memo_rotation(theta: ca.SX, frame_angle: ca.SX) -> ca.SX:

@@ -33,12 +33,12 @@ feed the numeric batch path and the symbolic NLP path (DESIGN.md §3).
 from __future__ import annotations
 
 import itertools
-from typing import Literal
+from typing import Annotated, Literal
 
 import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
-from pydantic import Field
+from pydantic import AfterValidator, Field
 
 from optim.config import Float, Int, Range, StrictModel
 from optim.ops import NUMPY
@@ -202,6 +202,21 @@ class CorrelationGroup(StrictModel):
 
     actuators: list[Int] = Field(min_length=2, description="actuator numbers, 1-based")
     gamma: Float = Field(default=0.0, ge=0.0, lt=1.0, description="correlation coefficient")
+
+
+def _disjoint_groups(groups: list[CorrelationGroup]) -> list[CorrelationGroup]:
+    seen: set[int] = set()
+    for group in groups:
+        for actuator in group.actuators:
+            if not 1 <= actuator <= N_LEGS or actuator in seen:
+                raise ValueError(f"actuator {actuator} is out of 1…{N_LEGS} or in two groups; "
+                                 f"expected disjoint groups of actuators 1…{N_LEGS}")
+            seen.add(actuator)
+    return groups
+
+
+#: correlation groups of a config: disjoint, actuators numbered 1…6
+CorrelationGroups = Annotated[list[CorrelationGroup], AfterValidator(_disjoint_groups)]
 
 
 def actuator_covariance(

@@ -34,7 +34,7 @@ from optim.ops import CASADI, NUMPY
 from optim.problem import Constraint, Objective, Problem, Variable, max_of_terms
 from problems.platform import (
     ARCSEC_PER_RAD,
-    CorrelationGroup,
+    CorrelationGroups,
     PlatformWorkspace,
     actuator_covariance,
     balancing_leg_forces,
@@ -104,7 +104,7 @@ class QTTParameters(StrictModel):
         default=10.0, gt=0, description="r.m.s. actuator length error, for the accuracy objectives (the paper "
                                         "gives none; 10 µm is typical of a ball-screw actuator)")
     actuator_max_error_um: Float = Field(default=30.0, gt=0, description="bound on each actuator's error (3σ)")
-    actuator_correlation_groups: list[CorrelationGroup] = Field(
+    actuator_correlation_groups: CorrelationGroups = Field(
         default_factory=list, description="groups of legs with correlated errors (Schwab eq 9); none by default")
     accuracy_rotation_axes: list[Literal["x", "y", "z"]] = Field(
         default=["x", "y"], min_length=1,
