@@ -35,7 +35,7 @@ problem:
     correlation_sweep_max: 0.99
     correlation_sweep_steps: 100
     pointing:                  # §4: main-beam pointing per unit subreflector error
-      arcsec_per_error_unit: [0.074, 0.054, -0.096]   # per mil of x_D, y_D, z_D
+      arcsec_per_mil: [0.074, 0.054, -0.096]          # per mil of x_D, y_D, z_D (whatever error_unit)
       arcsec_per_arcsec: [0.13, 0.0, 0.15]            # per arcsec of θx, θy, θz
 
 algorithm:

@@ -93,6 +93,9 @@ def build_parser() -> argparse.ArgumentParser:
     add_design(an, "default: the config's reference_design")
     an.add_argument("--out", type=Path, metavar="DIR",
                     help="output directory (created; default results/<config name>/analysis-<time>)")
+    an.add_argument("--against", metavar="OTHER_CONFIG",
+                    help="also analyse OTHER_CONFIG's reference design and write a side-by-side comparison "
+                         "(comparison.csv, leg_forces_comparison.png); e.g. configs/qtt_traditional.yaml")
 
     sub.add_parser("list", help="the registered problems and the example configs")
     return parser
@@ -310,6 +313,8 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     print(f"design: {source}")
     for path, description in written.items():
         print(f"  wrote {path}: {description}")
+    if args.against:
+        compare_platforms(loaded, problem, design, args.against, out)
 
     if problem.n_var == 0:
         return EXIT_OK  # an analysis problem has no front to stand against
@@ -331,6 +336,40 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     print(f"against the front of {run} ({len(front)} designs), evaluated by the same code:")
     print("  " + standing_against_front(point, front[names].to_numpy(float), names, senses, feasible))
     return EXIT_OK
+
+
+def compare_platforms(loaded, problem, design, other_path: str, out: Path) -> None:
+    """Side-by-side §6 comparison of two platforms' reference designs (QTT Fig 8–10 figures)."""
+    import pandas as pd
+
+    from optim.config import load_config
+    from optim.plotting import leg_forces_comparison_figure
+    from optim.results import atomic_write_text
+
+    other_loaded = load_config(other_path)
+    other = other_loaded.problem
+    for candidate, where in ((problem, loaded.path), (other, other_loaded.path)):
+        if not hasattr(candidate, "comparison_metrics"):
+            raise InputError(f"{where}: problem '{candidate.name}' has no platform comparison; expected a "
+                             "qtt_section config")
+    if other.reference_design is None:
+        raise InputError(f"{other_loaded.path}: problem.reference_design is not set; the comparison needs a design")
+    other_subdir = out / other_loaded.path.stem
+    other_subdir.mkdir(parents=True, exist_ok=True)
+    other.analyze(other.reference_design, other_subdir)
+    names = (loaded.path.stem, other_loaded.path.stem)
+    first, second = problem.comparison_metrics(design), other.comparison_metrics(other.reference_design)
+    table = pd.DataFrame({"metric": list(first), names[0]: list(first.values()), names[1]: list(second.values())})
+    atomic_write_text(out / "comparison.csv", table.to_csv(index=False))
+    elevations = np.arange(5.0, 88.5, 1.0)
+    leg_forces_comparison_figure(out / "leg_forces_comparison.png", elevations,
+                                 [other.leg_forces_vs_elevation(elevations), problem.leg_forces_vs_elevation(elevations)],
+                                 [names[1], names[0]])
+    width = max(len(m) for m in first)
+    print(f"comparison ({out / 'comparison.csv'}, {out / 'leg_forces_comparison.png'}):")
+    print(f"  {'':<{width}}  {names[0]:>14}  {names[1]:>14}")
+    for metric in first:
+        print(f"  {metric:<{width}}  {first[metric]:>14.4g}  {second[metric]:>14.4g}")
 
 
 def cmd_list(args: argparse.Namespace) -> int:  # noqa: ARG001

@@ -42,6 +42,13 @@ def max_of_terms(terms: Sequence[NDArray[np.float64]], n: int) -> NDArray[np.flo
                                  axis=1), axis=1)
 
 
+def worst_of_terms(terms: Sequence[NDArray[np.float64]], n: int, sense: str) -> NDArray[np.float64]:
+    """An objective's value from its terms: the largest if it is minimised, the smallest if maximised."""
+    if sense == "min":
+        return max_of_terms(terms, n)
+    return -max_of_terms([-np.asarray(t) for t in terms], n)
+
+
 @dataclass(frozen=True)
 class Variable:
     """A design variable. ``name`` carries the unit (``r_B1_mm``)."""
@@ -192,6 +199,29 @@ class Problem(ABC):
         self, X: Mapping[str, NDArray[np.float64]]
     ) -> tuple[dict[str, NDArray[np.float64]], dict[str, NDArray[np.float64]]]:
         """All objectives and constraints of a population, by name; ``X[name]`` has shape (n,)."""
+
+    def aggregate_terms(self, objective_terms, constraint_terms, n: int):
+        """Numeric values from per-sample terms (see :meth:`stack_terms` for the symbolic side).
+
+        Each objective or constraint is given as a list of term arrays whose first axis is the
+        design; its value is the worst term: the largest for a minimised objective or a constraint,
+        the smallest for a maximised objective. One rule for both solver paths (DESIGN.md §3).
+        """
+        senses = {o.name: o.sense for o in self.objective_specs}
+        with np.errstate(invalid="ignore", divide="ignore"):
+            objectives = {k: worst_of_terms(t, n, senses[k]) for k, t in objective_terms.items()}
+            constraints = {k: max_of_terms(t, n) for k, t in constraint_terms.items()}
+        return objectives, constraints
+
+    def stack_terms(self, objective_terms, constraint_terms):
+        """The active objectives' and constraints' CasADi terms, each stacked into one column."""
+        import casadi as ca
+
+        def stack(terms):
+            return ca.vertcat(*[ca.vec(t) for t in terms])
+
+        return ({o.name: stack(objective_terms[o.name]) for o in self.objectives},
+                {c.name: stack(constraint_terms[c.name]) for c in self.constraints})
 
     def modelling_choices(self) -> dict[str, object]:
         """Choices that change numbers (reference point, characteristic length…), for run.json."""

@@ -15,6 +15,7 @@ if TYPE_CHECKING:
 #: short name → "module:Class". Importing is deferred so that `optim list` stays fast.
 PROBLEMS: dict[str, str] = {
     "qtt": "problems.qtt:QTTDimensionalProblem",
+    "qtt_section": "problems.qtt_section:QTTSectionProblem",
     "gbt": "problems.gbt:GBTPositionerProblem",
 }
 

@@ -12,7 +12,9 @@ move as in the memo's Figure 4 code,
     M(θ) = [[1, sin θz, −sin θy], [−sin θz, 1, sin θx], [sin θy, −sin θx, 1]],
 
 a small-angle rotation in a frame turned by α = 36.7° about z (c, the centre of rotation, is the
-subreflector vertex at the origin, configurable). J = ∂ℓ/∂pose is exact (CasADi AD of this
+subreflector vertex at the origin, configurable). M(θ) is the memo's first-order rotation, exact in
+its derivative at θ = 0 but not orthonormal for finite tilts (at θx = 1.5°, MᵀM − I ≈ 7e-4): the
+configurations analysed should be untilted, as the memo's are; a tilted one is analysed literally. J = ∂ℓ/∂pose is exact (CasADi AD of this
 model); errors propagate through its pseudo-inverse J⁺ (eq 7–10).
 
 Reproduced (tests/test_gbt.py): J⁻¹ at home and at the extreme configuration (17.95, −24.34,
@@ -74,10 +76,15 @@ class Configuration(StrictModel):
 
 
 class PointingCoefficients(StrictModel):
-    """Main-beam pointing error per unit pose error (Schwab §4, after Srikanth 1991)."""
+    """Main-beam pointing error per unit pose error (Schwab §4, after Srikanth 1991).
 
-    arcsec_per_error_unit: tuple[Float, Float, Float] = Field(
-        default=(0.074, 0.054, -0.096), description="per unit of x_D, y_D, z_D error (per mil by default)")
+    The pointing error is taken as one signed sum ``c · Δpose`` of the six contributions, the memo
+    giving the coefficients without saying how the two beam axes combine; its r.m.s. is
+    ``√(cᵀ C c)`` for the pose error covariance C, its worst case ``Σ_j |(c·J⁺)_j| e_max``.
+    """
+
+    arcsec_per_mil: tuple[Float, Float, Float] = Field(
+        default=(0.074, 0.054, -0.096), description="per mil (0.001 in) of x_D, y_D, z_D error, whatever the units")
     arcsec_per_arcsec: tuple[Float, Float, Float] = Field(
         default=(0.13, 0.0, 0.15), description="per arcsec of θx, θy, θz (θy, about the axis, does not point)")
 
@@ -233,7 +240,7 @@ class GBTPositionerProblem(Problem):
     def pointing_vector(self) -> NDArray[np.float64]:
         """Pointing error per SI pose error (arcsec per m, arcsec per rad)."""
         c = self.parameters.pointing
-        return np.concatenate([np.array(c.arcsec_per_error_unit) / LENGTH_UNITS[self.parameters.error_unit],
+        return np.concatenate([np.array(c.arcsec_per_mil) / LENGTH_UNITS["mil"],
                                np.array(c.arcsec_per_arcsec) * ARCSEC_PER_RAD])
 
     def pointing_errors(self, result: dict[str, NDArray[np.float64]]) -> tuple[float, float]:

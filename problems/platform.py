@@ -130,6 +130,27 @@ def worst_case_pose_error(J_inv: ca.SX, max_error: ca.SX) -> ca.SX:
     return ca.mtimes(ca.fabs(J_inv), ca.DM.ones(J_inv.shape[1], 1)) * max_error
 
 
+def stiffness_matrix(J: ca.SX, leg_stiffness: ca.SX) -> ca.SX:
+    """Platform stiffness ``K = Jᵀ K_p J`` ([QTT] eq 9–14), ``K_p = diag(k_i)``: wrench = K · (δx, δθ).
+
+    With J = Gᵀ in N/m, N and N·m/rad blocks; the sign of eq (14) is the reaction's, K itself is
+    symmetric positive definite for a regular pose.
+    """
+    return J.T @ ca.diag(leg_stiffness) @ J
+
+
+def section_properties(diameter: ca.SX, wall_ratio: float) -> tuple[ca.SX, ca.SX]:
+    """Area and second moment of area of a round leg section of outer diameter ``d``.
+
+    ``wall_ratio`` = wall thickness / d; 0.5 is the solid section of [QTT] eq (11)
+    (``A = π d²/4``, ``I = π d⁴/64``), smaller values a tube of inner diameter ``d (1 − 2·ratio)``.
+    """
+    inner = (1.0 - 2.0 * wall_ratio) ** 2
+    area = np.pi / 4.0 * diameter**2 * (1.0 - inner)
+    second_moment = np.pi / 64.0 * diameter**4 * (1.0 - inner**2)
+    return area, second_moment
+
+
 def balancing_leg_forces(G: ca.SX, wrench: ca.SX) -> ca.SX:
     """Leg forces holding an external wrench (columns of ``wrench``, about the platform centre).
 

@@ -31,7 +31,7 @@ from optim.batch import BatchFunction, default_threads, expand_pairs, reshape_pa
 from optim.config import Float, StrictModel
 from optim.errors import ConfigError
 from optim.ops import CASADI, NUMPY
-from optim.problem import Constraint, Objective, Problem, Variable, max_of_terms
+from optim.problem import Constraint, Objective, Problem, Variable
 from problems.platform import (
     ARCSEC_PER_RAD,
     CorrelationGroups,
@@ -373,9 +373,7 @@ class QTTDimensionalProblem(Problem):
         raw = self.evaluate_poses(X)
         n = len(next(iter(X.values())))
         with np.errstate(invalid="ignore", divide="ignore"):
-            objective_terms, constraint_terms = self._terms(raw, X, NUMPY)
-            objectives = {name: max_of_terms(terms, n) for name, terms in objective_terms.items()}
-            constraints = {name: max_of_terms(terms, n) for name, terms in constraint_terms.items()}
+            objectives, constraints = self.aggregate_terms(*self._terms(raw, X, NUMPY), n)
         # the 2-norm condition number needs singular values: numeric only (not smooth)
         kappa = condition_numbers(raw["jacobian_h"])
         singular = ~np.all(np.isfinite(kappa), axis=1) | ~np.all(np.isfinite(raw["kappa_F"]), axis=1)
@@ -406,11 +404,7 @@ class QTTDimensionalProblem(Problem):
             "position_sigma_m": sigma[0:3, :], "rotation_sigma_rad": sigma[rows, :],
             "position_worst_m": worst[0:3, :], "rotation_worst_rad": worst[rows, :],
         }
-        objective_terms, constraint_terms = self._terms(raw, X, CASADI)
-        return (
-            {o.name: ca.vertcat(*[ca.vec(t) for t in objective_terms[o.name]]) for o in self.objectives},
-            {c.name: ca.vertcat(*[ca.vec(t) for t in constraint_terms[c.name]]) for c in self.constraints},
-        )
+        return self.stack_terms(*self._terms(raw, X, CASADI))
 
     # -- analysis ----------------------------------------------------------------------------
 

@@ -1,0 +1,431 @@
+"""QTT leg cross-sections: platform stiffness against moving mass, and a traditional platform beside it.
+
+Kazezkhan G. et al. (2023), RAA 23:095022 — §4.2 (stiffness, eq 9–16), §5.2 (section
+optimisation, eq 19–20), §6 (comparison with a traditional Stewart platform, Figs 8–10).
+
+With the geometry fixed (Table 3's by default, a row of an earlier run's pareto.csv, or a
+traditional symmetric 6-6 layout), the design variables are the equivalent diameters
+d = [d1, d2, d3] of the leg pairs 1–2, 3–4, 5–6. Each leg is an axial spring
+``k_i = E A(d_i) / L_i`` (eq 11, solid section ``A = π d²/4``; a tube optional), the platform
+stiffness is ``K = Jᵀ K_p J`` (eq 14), the compliance under the payload's gravity wrench at
+elevation φ is ``X = K⁻¹F`` (eq 15), and the stiffness index is ``P = ‖F‖₂/‖X‖₂`` (eq 16, whose
+printed form is garbled, DESIGN.md §8) — maximised (eq 19 writes "min", but P is a stiffness).
+
+Units of P: the paper reports kN/mm; that is ``‖F‖/‖X‖`` with X in millimetres and radians, i.e.
+rotations weighted by 1 mm (``stiffness_rotation_length_mm``), which makes P the stiffness along
+the load's own direction to within the (tiny) rotations. The mean over the workspace and
+elevation (eq 19) is a mean over the sampled poses and a Gauss–Legendre quadrature in elevation.
+
+Reproduced (tests/test_qtt_section.py), Table 3 geometry, d = [75.72, 111.42, 88.31] mm,
+E = 210 GPa, planes z = −300, 0, 300 mm, x, y ∈ [−300, 300] mm: 833–1589 kN/mm at φ = 90° (paper
+910–1860) and 764–1149 kN/mm at φ = 0° (paper 941–1160).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from functools import cached_property
+from pathlib import Path
+from typing import Annotated, Literal, Union
+
+import casadi as ca
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import Field
+
+from optim.batch import BatchFunction, default_threads, expand_pairs, reshape_pairs
+from optim.config import Float, Int, StrictModel
+from optim.errors import ConfigError, InputError
+from optim.ops import CASADI, NUMPY
+from optim.problem import Constraint, Objective, Problem, Variable
+from problems.platform import (
+    PlatformWorkspace,
+    balancing_leg_forces,
+    elevation_peaks,
+    gravity_wrench_basis,
+    leg_geometry,
+    rotation_zyx,
+    section_properties,
+    static_matrix,
+    stiffness_matrix,
+    symmetric_stewart_points,
+)
+from problems.qtt import SI_SCALE, TABLE_3_DESIGN, VARIABLE_NAMES, QTTDimensionalProblem, attachment_points
+
+MM = 1e-3
+KN_PER_MM = 1e-6  # (kN/mm) per (N/m)
+
+#: §5.2.2, the paper's optimum section diameters (mm) for legs 1–2, 3–4, 5–6
+PAPER_DIAMETERS = {"d1_mm": 75.72, "d2_mm": 111.42, "d3_mm": 88.31}
+
+
+class ModifiedGeometry(StrictModel):
+    """The QTT modified platform (§5.1 attachment points) of a dimensional design."""
+
+    type: Literal["modified"]
+    design: dict[str, Float] = Field(default_factory=lambda: dict(TABLE_3_DESIGN),
+                                     description="the 10 variables of the qtt problem (Table 3 by default)")
+    design_from: str | None = Field(default=None, description="'path/to/pareto.csv#row=N': take the design from "
+                                                              "a row of an earlier run (row 0 = first data row)")
+    r_P_mm: Float = Field(default=1555.0, gt=0)
+
+
+class TraditionalGeometry(StrictModel):
+    """A traditional symmetric 6-6 Stewart platform (problems.platform.symmetric_stewart_points)."""
+
+    type: Literal["traditional"]
+    base_radius_mm: Float = Field(gt=0)
+    platform_radius_mm: Float = Field(gt=0)
+    base_separation_deg: Float = Field(gt=0, lt=120)
+    platform_separation_deg: Float = Field(gt=0, lt=120)
+    height_mm: Float = Field(gt=0)
+
+
+Geometry = Annotated[Union[ModifiedGeometry, TraditionalGeometry], Field(discriminator="type")]  # noqa: UP007
+
+
+class Material(StrictModel):
+    """Leg material; the paper gives none — structural steel by default."""
+
+    youngs_modulus_GPa: Float = Field(default=210.0, gt=0)
+    density_kg_m3: Float = Field(default=7850.0, gt=0)
+    allowable_stress_MPa: Float = Field(default=160.0, gt=0, description="[σ]: Q345 / S355 yield over ~2.2")
+
+
+class Buckling(StrictModel):
+    """Euler buckling of the compressed legs: ``SF · f ≤ π² E I / (K_e L)²``."""
+
+    enabled: bool = True
+    safety_factor: Float = Field(default=3.0, ge=1.0)
+    effective_length_factor: Float = Field(default=1.0, gt=0, description="1 for joints at both ends")
+
+
+class QTTSectionParameters(StrictModel):
+    """Fixed parameters of the section problem (``problem.parameters``)."""
+
+    geometry: Geometry = Field(default_factory=lambda: ModifiedGeometry(type="modified"))
+    payload_mass_kg: Float = Field(default=4000.0, gt=0)
+    gravity_m_s2: Float = Field(default=9.8, gt=0)
+    centre_of_mass_mm: tuple[Float, Float, Float] = (0.0, 0.0, 0.0)
+    elevation_deg: tuple[Float, Float] = (5.0, 88.0)
+    elevation_nodes: Int = Field(default=8, ge=1, le=64, description="Gauss–Legendre nodes for the elevation mean")
+    workspace: PlatformWorkspace = Field(
+        default_factory=lambda: PlatformWorkspace(sampling="grid", points_per_axis=3))
+    material: Material = Field(default_factory=Material)
+    wall_ratio: Float = Field(default=0.5, gt=0, le=0.5, description="wall thickness / d; 0.5 = solid section")
+    buckling: Buckling = Field(default_factory=Buckling)
+    stiffness_rotation_length_mm: Float = Field(
+        default=1.0, gt=0, description="weight of rotations in ‖X‖ (1 mm: X in mm and rad, the paper's kN/mm)")
+    stiffness_map_points: Int = Field(default=13, ge=2, le=101, description="x and y points of the analyze maps")
+
+
+def parse_design_from(text: str, source: str) -> dict[str, float]:
+    """``'path.csv#row=N'`` → the qtt design of that row, or a ConfigError naming the key."""
+    from optim.tables import numeric_columns, read_csv_table
+
+    where = f"{source}: problem.parameters.geometry.design_from"
+    path_text, _, fragment = text.partition("#")
+    row = 0
+    if fragment:
+        if not fragment.startswith("row=") or not fragment[4:].isdigit():
+            raise ConfigError(f"{where}: got '{text}', expected 'path/to/pareto.csv#row=N'")
+        row = int(fragment[4:])
+    try:
+        frame = read_csv_table(Path(path_text), where)
+        if row >= len(frame):
+            raise InputError(f"{where}: row {row} is out of range; {path_text} has {len(frame)} data rows")
+        values = numeric_columns(frame, list(VARIABLE_NAMES), f"{where} ({path_text})", "the qtt variables", [row])
+    except InputError as exc:
+        raise ConfigError(exc.message) from None
+    return dict(zip(VARIABLE_NAMES, values[0].tolist(), strict=True))
+
+
+class QTTSectionProblem(Problem):
+    """Leg cross-sections of a 6-leg platform: stiffness index against moving mass ([QTT] §5.2).
+
+    Variables: ``d1_mm, d2_mm, d3_mm`` (equivalent diameters of legs 1–2, 3–4, 5–6).
+
+    Objectives: ``mean_stiffness_kN_per_mm`` (max; eq 19, mean over workspace × elevation),
+    ``min_stiffness_kN_per_mm`` (max; the weakest sample), ``mass_kg`` (min; eq 20,
+    ``2ρ Σ A(d_m) l_m`` with the zero-pose leg lengths).
+
+    Constraints: ``stress`` (every leg's largest axial stress over the workspace and elevation ≤ [σ],
+    ``g = |f|/(A[σ]) − 1``), ``buckling`` (compressed legs, ``g = SF·f/P_cr − 1``; switch off with
+    ``buckling.enabled: false`` or ``constraints: {buckling: false}``).
+
+    Reference design: §5.2.2, d = [75.72, 111.42, 88.31] mm.
+    """
+
+    name = "qtt_section"
+    title = "QTT leg cross-sections: stiffness index vs moving mass (RAA 23:095022 §4.2, §5.2)"
+    Parameters = QTTSectionParameters
+    variable_specs = (
+        Variable("d1_mm", 30.0, 150.0, "mm", "equivalent diameter of legs 1 and 2", "d1"),
+        Variable("d2_mm", 30.0, 150.0, "mm", "equivalent diameter of legs 3 and 4", "d2"),
+        Variable("d3_mm", 30.0, 150.0, "mm", "equivalent diameter of legs 5 and 6", "d3"),
+    )
+    objective_specs = (
+        Objective("mean_stiffness_kN_per_mm", "max", "kN/mm", "mean stiffness index over workspace and elevation"),
+        Objective("min_stiffness_kN_per_mm", "max", "kN/mm", "smallest stiffness index over the samples"),
+        Objective("mass_kg", "min", "kg", "mass of the six legs"),
+    )
+    default_objectives = ("mean_stiffness_kN_per_mm", "mass_kg")
+    constraint_specs = (
+        Constraint("stress", "largest axial stress of every leg ≤ allowable stress"),
+        Constraint("buckling", "compressed legs below the Euler load over the safety factor"),
+    )
+    parameters: QTTSectionParameters
+
+    def _validate_setup(self) -> None:
+        geometry = self.parameters.geometry
+        if isinstance(geometry, ModifiedGeometry):
+            if geometry.design_from is not None:
+                self._geometry_design = parse_design_from(geometry.design_from, self.source)
+            else:
+                self._geometry_design = QTTDimensionalProblem(source=self.source).check_design(
+                    geometry.design, f"{self.source}: problem.parameters.geometry.design", check_bounds=False)
+        if not self.parameters.buckling.enabled:
+            self.constraints = tuple(c for c in self.constraints if c.name != "buckling")
+        lengths = self.zero_pose_lengths_m
+        if not np.all(np.isfinite(lengths)) or np.min(lengths) <= 1e-9:
+            raise ConfigError(f"{self.source}: problem.parameters.geometry: a leg has zero length at the zero pose")
+
+    # -- geometry ------------------------------------------------------------------------------
+
+    @cached_property
+    def joints(self) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+        """Base points B (3×6), platform points P (3×6, platform frame), platform height (m)."""
+        geometry = self.parameters.geometry
+        if isinstance(geometry, ModifiedGeometry):
+            x = np.array([self._geometry_design[n] for n in VARIABLE_NAMES]) * SI_SCALE
+            B, P = attachment_points(ca.DM(x), geometry.r_P_mm * MM)
+            return np.array(B), np.array(P), float(x[3])
+        B, P = symmetric_stewart_points(geometry.base_radius_mm * MM, geometry.platform_radius_mm * MM,
+                                        geometry.base_separation_deg, geometry.platform_separation_deg)
+        return B, P, geometry.height_mm * MM
+
+    @cached_property
+    def zero_pose_lengths_m(self) -> NDArray[np.float64]:
+        B, P, height = self.joints
+        lengths, _, _ = leg_geometry(ca.DM(B), ca.DM(P), ca.DM([0, 0, height]), ca.DM.eye(3))
+        return np.array(lengths).ravel()
+
+    @cached_property
+    def elevation_quadrature(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Gauss–Legendre nodes (rad) and normalised weights on the elevation interval."""
+        lo, hi = np.deg2rad(self.parameters.elevation_deg)
+        nodes, weights = np.polynomial.legendre.leggauss(self.parameters.elevation_nodes)
+        return 0.5 * (hi - lo) * nodes + 0.5 * (hi + lo), weights / weights.sum()
+
+    @cached_property
+    def poses(self) -> NDArray[np.float64]:
+        return self.parameters.workspace.poses()
+
+    # -- model -----------------------------------------------------------------------------------
+
+    @cached_property
+    def point_function(self) -> ca.Function:
+        """One section design ``d`` (3, m) at one pose (6, SI) — the single source of the formulas.
+
+        Outputs: ``stiffness_nodes`` (n_el) the index P [N/m] at the elevation nodes,
+        ``stiffness_mean`` their quadrature mean, ``stress_ratio`` (6) largest |f|/(A[σ]),
+        ``buckling_ratio`` (6) SF·(largest compression)/P_cr, ``forces`` (6×2) per cos φ / sin φ,
+        ``K`` (6×6) the stiffness matrix, ``wrench`` (6×2) the gravity wrench basis.
+        """
+        par = self.parameters
+        B, P, height = (ca.DM(v) for v in self.joints)
+        d = ca.SX.sym("d", 3)
+        pose = ca.SX.sym("pose", 6)
+        R = rotation_zyx(pose[3], pose[4], pose[5])
+        lengths, units, arms = leg_geometry(B, P, ca.vertcat(0, 0, height) + pose[0:3], R)
+        G = static_matrix(units, arms)
+        wrench = gravity_wrench_basis(par.payload_mass_kg, par.gravity_m_s2,
+                                      R @ ca.DM(np.array(par.centre_of_mass_mm) * MM))
+        forces = balancing_leg_forces(G, wrench)
+        diameters = ca.vertcat(d[0], d[0], d[1], d[1], d[2], d[2])
+        area, second_moment = section_properties(diameters, par.wall_ratio)
+        E = par.material.youngs_modulus_GPa * 1e9
+        K = stiffness_matrix(G.T, E * area / lengths.T)  # eq (11), (14)
+        # X = K⁻¹F at elevation φ is X_cos cos φ + X_sin sin φ; weigh rotations by a length
+        weight = ca.DM([1, 1, 1] + [par.stiffness_rotation_length_mm * MM] * 3)
+        displacement = ca.solve(K, wrench) * ca.repmat(weight, 1, 2)
+        load = wrench / ca.repmat(weight, 1, 2)
+        nodes, weights = self.elevation_quadrature
+        index = []
+        for phi in nodes:
+            c, s = math.cos(phi), math.sin(phi)
+            F = load[:, 0] * c + load[:, 1] * s
+            X = displacement[:, 0] * c + displacement[:, 1] * s
+            index.append(ca.sqrt(ca.sumsqr(F) / ca.sumsqr(X)))  # eq (16): ‖F‖₂ / ‖X‖₂
+        index = ca.vertcat(*index)
+        lo, hi = np.deg2rad(par.elevation_deg)
+        push, pull = elevation_peaks(forces[:, 0], forces[:, 1], lo, hi, CASADI)
+        stress = ca.fmax(push, pull) / (area * par.material.allowable_stress_MPa * 1e6)
+        euler = np.pi**2 * E * second_moment / (par.buckling.effective_length_factor * lengths.T) ** 2
+        buckling = par.buckling.safety_factor * push / euler
+        return ca.Function(
+            "qtt_section_pose", [d, pose],
+            [index, ca.dot(ca.DM(weights), index), stress, buckling, forces, K, wrench],
+            ["d", "pose"],
+            ["stiffness_nodes", "stiffness_mean", "stress_ratio", "buckling_ratio", "forces", "K", "wrench"],
+        )
+
+    @cached_property
+    def _batch(self) -> BatchFunction:
+        return BatchFunction(self.point_function)
+
+    @staticmethod
+    def diameters_m(X: Mapping[str, NDArray[np.float64]]) -> NDArray[np.float64]:
+        return np.column_stack([np.asarray(X[n], dtype=float) for n in ("d1_mm", "d2_mm", "d3_mm")]) * MM
+
+    def evaluate_poses(self, X, poses: NDArray[np.float64] | None = None) -> dict[str, NDArray[np.float64]]:
+        """Model outputs over designs × poses, arrays shaped (n, M, …)."""
+        poses = self.poses if poses is None else poses
+        d = self.diameters_m(X)
+        pair_d, pair_pose = expand_pairs(d, poses)
+        nodes, mean, stress, buckling, forces, K, wrench = self._batch(pair_d, pair_pose)
+        n = d.shape[0]
+        return {
+            "stiffness_nodes": reshape_pairs(nodes[:, :, 0], n), "stiffness_mean": reshape_pairs(mean[:, 0, 0], n),
+            "stress_ratio": reshape_pairs(stress[:, :, 0], n), "buckling_ratio": reshape_pairs(buckling[:, :, 0], n),
+            "forces": reshape_pairs(forces, n), "K": reshape_pairs(K, n), "wrench": reshape_pairs(wrench, n),
+        }
+
+    def _terms(self, raw, X, xp):
+        """Objectives and constraints as terms (shared by the numeric and the symbolic path)."""
+        par = self.parameters
+        lengths = self.zero_pose_lengths_m
+        mass = 0.0
+        for pair, name in enumerate(("d1_mm", "d2_mm", "d3_mm")):
+            area, _ = section_properties(X[name] * MM, par.wall_ratio)
+            mass = mass + par.material.density_kg_m3 * area * (lengths[2 * pair] + lengths[2 * pair + 1])
+        objectives = {
+            "mean_stiffness_kN_per_mm": [xp.mean_of_samples(raw["stiffness_mean"]) * KN_PER_MM],
+            "min_stiffness_kN_per_mm": [raw["stiffness_nodes"] * KN_PER_MM],
+            "mass_kg": [mass],  # eq (20): 2ρ(v1 + v2 + v3), both legs of each pair
+        }
+        constraints = {
+            "stress": [raw["stress_ratio"] - 1.0],
+            "buckling": [raw["buckling_ratio"] - 1.0],
+        }
+        return objectives, constraints
+
+    def _evaluate(self, X):
+        raw = self.evaluate_poses(X)
+        n = len(next(iter(X.values())))
+        return self.aggregate_terms(*self._terms(raw, X, NUMPY), n)
+
+    def symbolic_terms(self, x: ca.MX):
+        """The NLP's view: the same point function mapped over the sampled poses."""
+        X = {name: x[j] for j, name in enumerate(self.variable_names)}
+        m = len(self.poses)
+        d = ca.vertcat(X["d1_mm"], X["d2_mm"], X["d3_mm"]) * MM
+        outputs = self.point_function.map(m, "thread", default_threads())(ca.repmat(d, 1, m), ca.DM(self.poses.T))
+        raw = {"stiffness_nodes": outputs[0], "stiffness_mean": outputs[1], "stress_ratio": outputs[2],
+               "buckling_ratio": outputs[3]}
+        return self.stack_terms(*self._terms(raw, X, CASADI))
+
+    # -- analysis --------------------------------------------------------------------------------
+
+    def stiffness_at(self, design: Mapping[str, float], poses: NDArray[np.float64], elevation_deg: float):
+        """Stiffness index and homogenised eigen-stiffnesses [kN/mm] at poses, one elevation."""
+        raw = self.evaluate_poses({k: np.array([v]) for k, v in design.items()}, poses)
+        K, wrench = raw["K"][0], raw["wrench"][0]
+        phi = np.deg2rad(elevation_deg)
+        F = wrench[:, :, 0] * np.cos(phi) + wrench[:, :, 1] * np.sin(phi)
+        L = self.parameters.stiffness_rotation_length_mm * MM
+        weight = np.array([1, 1, 1, L, L, L])
+        X = np.linalg.solve(K, F[..., None])[..., 0] * weight
+        index = np.linalg.norm(F / weight, axis=1) / np.linalg.norm(X, axis=1)
+        # directional stiffnesses: eigenvalues of K in the homogenised coordinates (x, r·θ), r = r_P
+        r = np.max(np.linalg.norm(self.joints[1], axis=0))
+        scale = 1.0 / np.array([1, 1, 1, r, r, r])
+        eigen = np.linalg.eigvalsh(K * scale[:, None] * scale[None, :])
+        return index * KN_PER_MM, eigen * KN_PER_MM
+
+    def leg_forces_vs_elevation(self, elevations_deg: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Leg forces [kN] at the zero pose (independent of the sections: the legs are statically determinate)."""
+        raw = self.evaluate_poses({"d1_mm": [100.0], "d2_mm": [100.0], "d3_mm": [100.0]}, np.zeros((1, 6)))
+        forces = raw["forces"][0, 0]
+        phi = np.deg2rad(np.asarray(elevations_deg, dtype=float))[:, None]
+        return (forces[:, 0] * np.cos(phi) + forces[:, 1] * np.sin(phi)) * 1e-3
+
+    def stiffness_maps(self, design: Mapping[str, float]):
+        """The paper's Figs 9–10 samples: planes z = −300, 0, 300 mm, elevations 90° and 0°."""
+        grid = np.linspace(-300.0, 300.0, self.parameters.stiffness_map_points)
+        rows = []
+        for elevation in (90.0, 0.0):
+            for z in (-300.0, 0.0, 300.0):
+                poses = np.array([[x * MM, y * MM, z * MM, 0, 0, 0] for x in grid for y in grid])
+                index, eigen = self.stiffness_at(design, poses, elevation)
+                for (x, y), p, e in zip([(x, y) for x in grid for y in grid], index, eigen, strict=True):
+                    rows.append({"elevation_deg": elevation, "x_mm": x, "y_mm": y, "z_mm": z,
+                                 "stiffness_kN_per_mm": p, "min_eigen_stiffness_kN_per_mm": e[0],
+                                 "max_eigen_stiffness_kN_per_mm": e[-1]})
+        return rows
+
+    def comparison_metrics(self, design: Mapping[str, float]) -> dict[str, float]:
+        """The §6 comparison figures of one platform: leg forces over 5°–88° and stiffness at 0° and 90°."""
+        import pandas as pd
+
+        forces = self.leg_forces_vs_elevation(np.arange(5.0, 88.5, 1.0))
+        maps = pd.DataFrame(self.stiffness_maps(design))
+        at = {e: maps[maps["elevation_deg"] == e]["stiffness_kN_per_mm"] for e in (0.0, 90.0)}
+        return {
+            "leg_force_min_kN": float(forces.min()), "leg_force_max_kN": float(forces.max()),
+            "legs_changing_force_direction": int(sum(np.any(f > 0) and np.any(f < 0) for f in forces.T)),
+            "stiffness_min_90deg_kN_per_mm": float(at[90.0].min()), "stiffness_max_90deg_kN_per_mm": float(at[90.0].max()),
+            "stiffness_min_0deg_kN_per_mm": float(at[0.0].min()), "stiffness_max_0deg_kN_per_mm": float(at[0.0].max()),
+            "stiffness_spread_90deg_kN_per_mm": float(at[90.0].max() - at[90.0].min()),
+            "stiffness_spread_0deg_kN_per_mm": float(at[0.0].max() - at[0.0].min()),
+            "stiffness_spread_overall_kN_per_mm": float(maps["stiffness_kN_per_mm"].max()
+                                                        - maps["stiffness_kN_per_mm"].min()),
+            "mass_kg": float(self.evaluate_design_all(design)["mass_kg"]),
+        }
+
+    def evaluate_design_all(self, design: Mapping[str, float]) -> dict[str, float]:
+        """Every objective of one design, active or not."""
+        X = {k: np.array([v]) for k, v in design.items()}
+        objectives, _ = self._evaluate(X)
+        return {k: float(v[0]) for k, v in objectives.items()}
+
+    def analyze(self, design: Mapping[str, float], out_dir) -> dict[str, str]:
+        """stiffness.csv and heat maps (Figs 9–10), leg_forces.csv and figure (Fig 8)."""
+        import pandas as pd
+
+        from optim.plotting import line_figure, stiffness_maps_figure
+        from optim.results import atomic_write_text
+
+        out_dir = Path(out_dir)
+        maps = pd.DataFrame(self.stiffness_maps(design))
+        atomic_write_text(out_dir / "stiffness.csv", maps.to_csv(index=False))
+        written = {str(out_dir / "stiffness.csv"): "stiffness index (and eigen-stiffnesses) on the planes "
+                                                   "z = −300, 0, 300 mm at elevations 90° and 0°"}
+        for elevation in (90.0, 0.0):
+            path = out_dir / f"stiffness_{int(elevation)}deg.png"
+            stiffness_maps_figure(path, maps[maps["elevation_deg"] == elevation], elevation)
+            written[str(path)] = f"stiffness maps at elevation {elevation:g}° (compare Fig {9 if elevation else 10})"
+        elevations = np.arange(5.0, 88.5, 1.0)
+        forces = self.leg_forces_vs_elevation(elevations)
+        frame = pd.DataFrame({"elevation_deg": elevations, **{f"f{i + 1}_kN": forces[:, i] for i in range(6)}})
+        atomic_write_text(out_dir / "leg_forces.csv", frame.to_csv(index=False))
+        line_figure(out_dir / "leg_forces.png", elevations, forces, [f"leg {i + 1}" for i in range(6)],
+                    xlabel="elevation φ [deg] (90° = zenith)", ylabel="leg force [kN] (+ compression)",
+                    title=f"Leg forces at the zero pose, {forces.min():.2f} … {forces.max():.2f} kN")
+        written[str(out_dir / "leg_forces.csv")] = "elevation_deg, f1_kN … f6_kN at the zero pose"
+        written[str(out_dir / "leg_forces.png")] = "the same as a figure (compare Fig 8)"
+        return written
+
+    def modelling_choices(self) -> dict[str, object]:
+        par = self.parameters
+        return {
+            "geometry": par.geometry.model_dump(mode="json"),
+            "stiffness_index": "||F||/||X||, X = K^-1 F with rotations weighted by stiffness_rotation_length_mm",
+            "stiffness_rotation_length_mm": par.stiffness_rotation_length_mm,
+            "elevation_mean": f"Gauss-Legendre, {par.elevation_nodes} nodes",
+            "workspace_poses": int(len(self.poses)),
+            "material": par.material.model_dump(mode="json"),
+            "section": "solid" if par.wall_ratio == 0.5 else f"tube, wall/d = {par.wall_ratio}",
+            "leg_lengths_for_mass": "zero-pose lengths",
+        }
