@@ -362,9 +362,8 @@ def compare_platforms(loaded, problem, design, other_path: str, out: Path) -> No
     table = pd.DataFrame({"metric": list(first), names[0]: list(first.values()), names[1]: list(second.values())})
     atomic_write_text(out / "comparison.csv", table.to_csv(index=False))
     elevations = np.arange(5.0, 88.5, 1.0)
-    leg_forces_comparison_figure(out / "leg_forces_comparison.png", elevations,
-                                 [other.leg_forces_vs_elevation(elevations), problem.leg_forces_vs_elevation(elevations)],
-                                 [names[1], names[0]])
+    forces = [other.leg_forces_vs_elevation(elevations), problem.leg_forces_vs_elevation(elevations)]
+    leg_forces_comparison_figure(out / "leg_forces_comparison.png", elevations, forces, [names[1], names[0]])
     width = max(len(m) for m in first)
     print(f"comparison ({out / 'comparison.csv'}, {out / 'leg_forces_comparison.png'}):")
     print(f"  {'':<{width}}  {names[0]:>14}  {names[1]:>14}")

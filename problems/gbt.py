@@ -14,8 +14,9 @@ move as in the memo's Figure 4 code,
 a small-angle rotation in a frame turned by α = 36.7° about z (c, the centre of rotation, is the
 subreflector vertex at the origin, configurable). M(θ) is the memo's first-order rotation, exact in
 its derivative at θ = 0 but not orthonormal for finite tilts (at θx = 1.5°, MᵀM − I ≈ 7e-4): the
-configurations analysed should be untilted, as the memo's are; a tilted one is analysed literally. J = ∂ℓ/∂pose is exact (CasADi AD of this
-model); errors propagate through its pseudo-inverse J⁺ (eq 7–10).
+configurations analysed should be untilted, as the memo's are; a tilted one is analysed literally.
+J = ∂ℓ/∂pose is exact (CasADi AD of this model); errors propagate through its pseudo-inverse J⁺
+(eq 7–10).
 
 Reproduced (tests/test_gbt.py): J⁻¹ at home and at the extreme configuration (17.95, −24.34,
 1.25 in, 0, 0) to the printed digits (eq 11, 12); σ at home (0.68, 0.43, 1.05) mils and

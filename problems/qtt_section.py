@@ -134,7 +134,8 @@ def parse_design_from(text: str, source: str) -> dict[str, float]:
     try:
         frame = read_csv_table(Path(path_text), where)
         if row >= len(frame):
-            raise InputError(f"{where}: row {row} is out of range; {path_text} has {len(frame)} data rows")
+            rows = f"{len(frame)} data row{'s' if len(frame) != 1 else ''}"
+            raise InputError(f"{where}: row {row} is out of range; {path_text} has {rows}")
         values = numeric_columns(frame, list(VARIABLE_NAMES), f"{where} ({path_text})", "the qtt variables", [row])
     except InputError as exc:
         raise ConfigError(exc.message) from None
@@ -375,8 +376,10 @@ class QTTSectionProblem(Problem):
         return {
             "leg_force_min_kN": float(forces.min()), "leg_force_max_kN": float(forces.max()),
             "legs_changing_force_direction": int(sum(np.any(f > 0) and np.any(f < 0) for f in forces.T)),
-            "stiffness_min_90deg_kN_per_mm": float(at[90.0].min()), "stiffness_max_90deg_kN_per_mm": float(at[90.0].max()),
-            "stiffness_min_0deg_kN_per_mm": float(at[0.0].min()), "stiffness_max_0deg_kN_per_mm": float(at[0.0].max()),
+            "stiffness_min_90deg_kN_per_mm": float(at[90.0].min()),
+            "stiffness_max_90deg_kN_per_mm": float(at[90.0].max()),
+            "stiffness_min_0deg_kN_per_mm": float(at[0.0].min()),
+            "stiffness_max_0deg_kN_per_mm": float(at[0.0].max()),
             "stiffness_spread_90deg_kN_per_mm": float(at[90.0].max() - at[90.0].min()),
             "stiffness_spread_0deg_kN_per_mm": float(at[0.0].max() - at[0.0].min()),
             "stiffness_spread_overall_kN_per_mm": float(maps["stiffness_kN_per_mm"].max()

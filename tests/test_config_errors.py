@@ -23,7 +23,11 @@ from helpers import cli_error
 from optim.cli import main
 from optim.config import AlgorithmSettings, load_config
 from optim.errors import ConfigError, InputError
+from optim.registry import PROBLEMS
 from problems.qtt import QTTDimensionalProblem
+
+#: the registered problems as the message lists them
+REGISTERED = ", ".join(repr(name) for name in PROBLEMS)
 
 REPO = Path(__file__).resolve().parents[1]
 QTT_YAML = REPO / "configs" / "qtt.yaml"
@@ -284,8 +288,8 @@ def test_bad_value_names_key_path_value_and_expectation(tmp_path, capsys, qtt_ra
 PROBLEM_SECTION_CASES = [
     pytest.param(
         [("problem.name", "qt")],
-        "{path}: problem.name: got 'qt', expected a registered problem ('qtt', 'gbt') or a 'module:Class' path; "
-        "did you mean 'qtt'?",
+        "{path}: problem.name: got 'qt', expected a registered problem (" + REGISTERED + ") or a 'module:Class' "
+        "path; did you mean 'qtt'?",
         id="unknown-problem-name",
     ),
     pytest.param(
@@ -475,7 +479,7 @@ OVERRIDE_VALUE_CASES = [
     ),
     pytest.param(
         "problem.name=qt",
-        "problem.name: got 'qt', expected a registered problem ('qtt', 'gbt') or a 'module:Class' path; "
+        "problem.name: got 'qt', expected a registered problem (" + REGISTERED + ") or a 'module:Class' path; "
         "did you mean 'qtt'?",
         id="unknown-problem-name",
     ),
