@@ -103,8 +103,9 @@ def test_buckling_binds_before_stress_for_slender_legs(problem):
 def test_section_front_is_feasible_and_places_the_paper_design(tmp_path, capsys):
     """Short NSGA-II run: every front point feasible when re-evaluated; `analyze` places the paper's d."""
     out = tmp_path / "root"
-    assert main(["run", str(SECTION), "--quiet", "--set", f"output.root={out}", "--set", "algorithm.pop_size=20",
-                 "--set", "algorithm.termination.n_gen=10", "--set", "problem.parameters.workspace.sampling=corners"]) == 0
+    settings = [f"output.root={out}", "algorithm.pop_size=20", "algorithm.termination.n_gen=10",
+                "problem.parameters.workspace.sampling=corners"]
+    assert main(["run", str(SECTION), "--quiet", *[a for s in settings for a in ("--set", s)]]) == 0
     run = next((out / "qtt_section").iterdir())
     front = pd.read_csv(run / "pareto.csv")
     problem = QTTSectionProblem({"workspace": {"sampling": "corners"}})
