@@ -97,6 +97,51 @@ def build_parser() -> argparse.ArgumentParser:
                     help="also analyse OTHER_CONFIG's reference design and write a side-by-side comparison "
                          "(comparison.csv, leg_forces_comparison.png); e.g. configs/qtt_traditional.yaml")
 
+    cmp = sub.add_parser("compare", help="quality indicators of Pareto fronts side by side",
+                         description="Hypervolume, IGD+, additive epsilon and coverage of fronts, all normalised the "
+                                     "same way (the union's ideal and nadir; reference point 10 % beyond the nadir). "
+                                     "A directory of run directories is a group (e.g. seeds): median, spread and a "
+                                     "rank-sum test between groups.")
+    cmp.add_argument("fronts", nargs="+", type=Path, metavar="RUN_OR_CSV",
+                     help="run directories, pareto CSV files, or directories of run directories (groups)")
+    cmp.add_argument("--minimize", nargs="+", default=[], metavar="NAME",
+                     help="objective columns to minimise (for CSVs without a run.json)")
+    cmp.add_argument("--maximize", nargs="+", default=[], metavar="NAME",
+                     help="objective columns to maximise (for CSVs without a run.json)")
+    cmp.add_argument("--reference", metavar="V,V,…", help="hypervolume reference point in the objectives' units")
+    cmp.add_argument("--json", action="store_true", help="print the results as one JSON object")
+    cmp.add_argument("--csv", type=Path, metavar="FILE", help="also write the per-front table as CSV")
+    cmp.add_argument("--baseline", metavar="LABEL", help="front or group the others are judged against")
+    cmp.add_argument("--fail-if-worse", type=float, metavar="PCT",
+                     help="with --baseline: exit 1 if a front's (group median) hypervolume is more than PCT %% worse")
+    cmp.add_argument("--allow-partial", action="store_true",
+                     help="compare runs that were interrupted or have no run.json")
+    cmp.add_argument("--group-by", metavar="KEY",
+                     help="split a sweep directory into groups by one override of its case names, e.g. pop_size")
+
+    sw = sub.add_parser("sweep", help="a grid of overrides × seeds, one run directory per case, a summary table",
+                        description="Run every case of a sweep file (base config, grid or list of overrides, seeds); "
+                                    "a failing case is recorded and the others go on; running again skips finished "
+                                    "cases. Writes summary.csv.")
+    sw.add_argument("sweep_file", type=Path, metavar="SWEEP.yaml", help="e.g. configs/sweeps/qtt_seeds.yaml")
+    sw.add_argument("--out", type=Path, metavar="DIR", help="sweep directory (default results/sweeps/<name>)")
+    sw.add_argument("--executor", choices=["local", "dask"], default="local",
+                    help="local process pool (default) or Dask distributed")
+    sw.add_argument("--workers", type=int, metavar="N",
+                    help="processes (local, default 1) or Dask workers of a LocalCluster (default 2)")
+    sw.add_argument("--scheduler", metavar="ADDR",
+                    help="with --executor dask: an existing scheduler, e.g. tcp://10.0.0.5:8786 (default: start a "
+                         "LocalCluster)")
+    sw.add_argument("--quiet", action="store_true", help="no progress lines")
+
+    pl = sub.add_parser("plot", help="Pareto front, parallel coordinates and convergence figures of runs",
+                        description="PNG figures of one or more run directories: the fronts overlaid "
+                                    "(pareto.png), the design variables of each front (parallel_<run>.png) and "
+                                    "the hypervolume per generation (convergence.png).")
+    pl.add_argument("runs", nargs="+", type=Path, metavar="RUN", help="run directories")
+    pl.add_argument("--out", type=Path, metavar="DIR", help="where the PNGs go (default: the first run's directory)")
+    pl.add_argument("--allow-partial", action="store_true", help="plot runs that were interrupted")
+
     sub.add_parser("list", help="the registered problems and the example configs")
     return parser
 
@@ -114,7 +159,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return EXIT_BAD_INPUT
-    handlers = {"run": cmd_run, "evaluate": cmd_evaluate, "analyze": cmd_analyze, "list": cmd_list}
+    handlers = {"run": cmd_run, "evaluate": cmd_evaluate, "analyze": cmd_analyze, "compare": cmd_compare,
+                "sweep": cmd_sweep, "plot": cmd_plot, "list": cmd_list}
     try:
         return handlers[args.command](args)
     except InputError as exc:
@@ -139,20 +185,6 @@ def _load(args: argparse.Namespace, extra_overrides: Sequence[str] = ()):
     return loaded, loaded.problem
 
 
-def resolved_config_yaml(loaded, problem) -> str:
-    """The config with every default filled in: running it again reproduces the run."""
-    import yaml
-
-    data = loaded.config.model_dump(mode="json")
-    data["problem"]["parameters"] = problem.parameters.model_dump(mode="json")
-    data["problem"]["variables"] = {v.name: [v.lower, v.upper] for v in problem.variables}
-    data["problem"]["objectives"] = problem.objective_names
-    data["problem"]["constraints"] = {
-        c.name: c.name in problem.constraint_names for c in problem.constraint_specs
-    }
-    return yaml.safe_dump(data, sort_keys=False, default_flow_style=None, allow_unicode=True)
-
-
 def _progress_printer(every: int, total: int | None):
     """Print solver progress to stderr; generation lines every ``every`` generations, first and last."""
 
@@ -164,31 +196,25 @@ def _progress_printer(every: int, total: int | None):
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from optim.results import CONFIG_YAML, atomic_write_text, new_run_directory, write_run
-    from optim.solvers import solve
+    from optim.runner import execute_run
 
     started = time.time()
     loaded, problem = _load(args, [f"algorithm.seed={args.seed}"] if args.seed is not None else [])
     config = loaded.config
-    if problem.n_var == 0:
-        raise InputError(f"{loaded.path}: problem '{problem.name}' has no design variables, so there is nothing to "
-                         f"optimise; use `optim analyze {loaded.path}` or `optim evaluate {loaded.path}`")
-    run_dir = new_run_directory(Path(config.output.root), loaded.run_name, args.out)
-    resolved = resolved_config_yaml(loaded, problem)
-    atomic_write_text(run_dir / CONFIG_YAML, resolved)
     settings = config.algorithm
-    if not args.quiet:
-        print(f"{problem.name}: {problem.n_var} variables, {problem.n_obj} objectives, {problem.n_constr} "
-              f"constraints; solver {settings.name}, seed {settings.seed} → {run_dir}", file=sys.stderr, flush=True)
     total = getattr(getattr(settings, "termination", None), "n_gen", None)
     progress = None if args.quiet else _progress_printer(config.output.progress_every, total)
 
+    def announce(run_dir: Path) -> None:
+        if not args.quiet:
+            print(f"{problem.name}: {problem.n_var} variables, {problem.n_obj} objectives, {problem.n_constr} "
+                  f"constraints; solver {settings.name}, seed {settings.seed} → {run_dir}", file=sys.stderr, flush=True)
+
     previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
     try:
-        result = solve(problem, settings, progress, verbose=args.verbose)
+        run_dir, result, info = execute_run(loaded, args.out, progress, args.verbose, started, announce)
     finally:
         signal.signal(signal.SIGTERM, previous)
-    info = write_run(run_dir, problem, result, resolved, settings.seed, started)
 
     print(f"{info['status']}: {result.message}")
     print(f"front: {len(result.X)} designs → {run_dir / 'pareto.csv'}")
@@ -369,6 +395,102 @@ def compare_platforms(loaded, problem, design, other_path: str, out: Path) -> No
     print(f"  {'':<{width}}  {names[0]:>14}  {names[1]:>14}")
     for metric in first:
         print(f"  {metric:<{width}}  {first[metric]:>14.4g}  {second[metric]:>14.4g}")
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    from optim.compare import compare, format_table, load_fronts, regressions
+    from optim.results import atomic_write_text
+
+    if args.fail_if_worse is not None and args.baseline is None:
+        raise InputError("--fail-if-worse: needs --baseline LABEL")
+    senses = {**{n: "min" for n in args.minimize}, **{n: "max" for n in args.maximize}}
+    fronts = load_fronts(args.fronts, senses, args.allow_partial, args.group_by)
+    reference = None
+    if args.reference:
+        try:
+            reference = np.array([float(v) for v in args.reference.split(",")])
+        except ValueError:
+            raise InputError(f"--reference {args.reference}: expected numbers separated by commas") from None
+        if reference.size != len(fronts[0].objectives):
+            raise InputError(f"--reference {args.reference}: got {reference.size} values, expected "
+                             f"{len(fronts[0].objectives)} ({', '.join(fronts[0].objectives)})")
+    result = compare(fronts, reference)
+    if args.csv:
+        import pandas as pd
+
+        atomic_write_text(args.csv, pd.DataFrame(result.rows).to_csv(index=False))
+    print(json.dumps(result.as_dict(), indent=2) if args.json else format_table(result))
+    if args.baseline is not None:
+        failures = regressions(result, args.baseline, args.fail_if_worse if args.fail_if_worse is not None else 0.0)
+        if args.fail_if_worse is not None:
+            for message in failures:
+                print(f"REGRESSION {message}", file=sys.stderr)
+            if failures:
+                return EXIT_RUN_FAILED
+            print(f"no front is more than {args.fail_if_worse:g} % worse than {args.baseline}", file=sys.stderr)
+    return EXIT_OK
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from optim.sweep import SUMMARY_CSV, run_sweep
+
+    if args.scheduler and args.executor != "dask":
+        raise InputError("--scheduler: needs --executor dask")
+    if args.workers is not None and args.workers < 1:
+        raise InputError(f"--workers {args.workers}: expected a positive number")
+    progress = None if args.quiet else (lambda line: print(line, file=sys.stderr, flush=True))
+    summary = run_sweep(args.sweep_file, args.out, args.executor, args.workers, args.scheduler, progress)
+    failed = int((summary["status"] != "ok").sum())
+    columns = [c for c in ("case", "status", "front_size", "hypervolume", "wall_time_s") if c in summary]
+    print(summary[columns].to_string(index=False))
+    print(f"{len(summary)} cases, {failed} failed → {Path(summary.attrs['directory']) / SUMMARY_CSV}")
+    return EXIT_RUN_FAILED if failed else EXIT_OK
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    import pandas as pd
+    import yaml
+
+    from optim.compare import load_fronts
+    from optim.plotting import convergence_figure, parallel_coordinates_figure, pareto_figure, save_figure
+
+    for run in args.runs:
+        if not run.is_dir() or not (run / "pareto.csv").is_file():
+            raise InputError(f"{run}: not a run directory (no pareto.csv)")
+    fronts = load_fronts(list(args.runs), {}, args.allow_partial)
+    out = args.out or args.runs[0]
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    fig = pareto_figure([(f.label, f.F) for f in fronts], fronts[0].objectives, fronts[0].senses)
+    save_figure(fig, out / "pareto.png")
+    written.append(out / "pareto.png")
+    histories = []
+    for run, front in zip(args.runs, fronts, strict=True):
+        config = yaml.safe_load((run / "config.yaml").read_text(encoding="utf-8")) if (run / "config.yaml").exists() \
+            else {}
+        bounds = (config.get("problem") or {}).get("variables") or {}
+        table = pd.read_csv(run / "pareto.csv")
+        names = [n for n in bounds if n in table.columns]
+        if names and len(table):
+            X = table[names].to_numpy(float)
+            lower = np.array([bounds[n][0] for n in names], float)
+            upper = np.array([bounds[n][1] for n in names], float)
+            fig = parallel_coordinates_figure(X, names, lower, upper, front.F[:, 0], front.objectives[0])
+            path = out / f"parallel_{front.label}.png"
+            save_figure(fig, path)
+            written.append(path)
+        history = pd.read_csv(run / "history.csv") if (run / "history.csv").exists() else pd.DataFrame()
+        if {"generation", "hypervolume"} <= set(history.columns):
+            histories.append((front.label, history["generation"].to_numpy(), history["hypervolume"].to_numpy()))
+    if histories:
+        fig = convergence_figure(histories)
+        save_figure(fig, out / "convergence.png")
+        written.append(out / "convergence.png")
+    for path in written:
+        print(f"wrote {path}")
+    print("problem-specific figures (leg forces, stiffness maps, RMS curves, tensions, error sensitivities): "
+          "`optim analyze CONFIG`")
+    return EXIT_OK
 
 
 def cmd_list(args: argparse.Namespace) -> int:  # noqa: ARG001

@@ -505,9 +505,3 @@ def _models_in_list(candidates: list[Any]) -> list[type[BaseModel]]:
     for c in candidates:
         out.extend(_models_in(c))
     return out
-
-
-def dump_resolved(loaded: LoadedConfig) -> str:
-    """The resolved config (defaults filled in, overrides applied) as YAML: rerunning it reproduces the run."""
-    data = loaded.config.model_dump(mode="json")
-    return yaml.safe_dump(data, sort_keys=False, default_flow_style=None)

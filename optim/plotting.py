@@ -20,16 +20,21 @@ def _figure():
     return plt
 
 
-def save_figure(fig, path: Path) -> None:
-    """Save ``fig`` to ``path`` through a temporary file and a rename."""
+def save_figure(fig, path: Path, close: bool = True) -> None:
+    """Save ``fig`` to ``path`` through a temporary file and a rename (then close it)."""
     path = Path(path)
+    from optim.results import default_file_mode
+
     fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
     os.close(fd)
+    os.chmod(tmp, default_file_mode())
     try:
         fig.savefig(tmp, dpi=120, bbox_inches="tight")
         os.replace(tmp, path)
     finally:
         Path(tmp).unlink(missing_ok=True)
+        if close:
+            _figure().close(fig)
 
 
 def line_figure(
@@ -111,3 +116,74 @@ def leg_forces_comparison_figure(path: Path, elevations: NDArray[np.float64], fo
     np.atleast_1d(axes)[0].set_ylabel("leg force [kN] (+ compression)")
     save_figure(fig, path)
     plt.close(fig)
+
+
+# -------------------------------------------------------------------------------------------------
+# figures of runs (`optim plot`): builders return the Figure so that tests can inspect its series
+
+
+def pareto_figure(fronts: Sequence[tuple[str, NDArray[np.float64]]], names: Sequence[str], senses: Sequence[str]):
+    """Fronts overlaid: a scatter for two objectives, a pairwise scatter matrix for three or more."""
+    plt = _figure()
+    labels = [f"{n} ({'max' if s == 'max' else 'min'})" for n, s in zip(names, senses, strict=True)]
+    k = len(names)
+    if k == 2:
+        fig, ax = plt.subplots(figsize=(6.5, 5))
+        for label, F in fronts:
+            order = np.argsort(F[:, 0])
+            ax.plot(F[order, 0], F[order, 1], "o-", markersize=3.5, linewidth=0.8, label=f"{label} ({len(F)})")
+        ax.set_xlabel(labels[0])
+        ax.set_ylabel(labels[1])
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="small")
+        ax.set_title("Pareto fronts")
+        return fig
+    fig, axes = plt.subplots(k, k, figsize=(2.6 * k, 2.6 * k))
+    for i in range(k):
+        for j in range(k):
+            ax = axes[i, j]
+            if i == j:
+                ax.text(0.5, 0.5, labels[i], ha="center", va="center", fontsize="small", wrap=True)
+                ax.set_xticks([])
+                ax.set_yticks([])
+                continue
+            for label, F in fronts:
+                ax.scatter(F[:, j], F[:, i], s=6, label=label)
+    axes[0, 1].legend(fontsize="x-small")
+    fig.suptitle("Pareto fronts, pairwise")
+    return fig
+
+
+def parallel_coordinates_figure(X: NDArray[np.float64], names: Sequence[str], lower: NDArray[np.float64],
+                                upper: NDArray[np.float64], colour: NDArray[np.float64], colour_label: str):
+    """One line per design, each variable scaled to its bounds, coloured by an objective."""
+    plt = _figure()
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.9 * len(names) + 2), 4.5))
+    span = np.where(upper > lower, upper - lower, 1.0)
+    scaled = (X - lower) / span
+    norm = plt.Normalize(float(np.min(colour)), float(np.max(colour)) if np.ptp(colour) else float(np.min(colour)) + 1)
+    cmap = plt.get_cmap("viridis")
+    for row, value in zip(scaled, colour, strict=True):
+        ax.plot(range(len(names)), row, color=cmap(norm(value)), linewidth=0.9, alpha=0.8)
+    ax.set_xticks(range(len(names)), names, rotation=35, ha="right", fontsize="small")
+    ax.set_ylabel("position within bounds (0 = lower, 1 = upper)")
+    ax.set_ylim(-0.05, 1.05)
+    ax.grid(True, axis="x", alpha=0.4)
+    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, label=colour_label)
+    ax.set_title(f"Design variables of the front ({len(X)} designs)")
+    fig.tight_layout()
+    return fig
+
+
+def convergence_figure(histories: Sequence[tuple[str, NDArray[np.float64], NDArray[np.float64]]]):
+    """Hypervolume per generation of each run (each normalised to its own reference point, see run.json)."""
+    plt = _figure()
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    for label, generation, hypervolume in histories:
+        ax.plot(generation, hypervolume, label=label)
+    ax.set_xlabel("generation")
+    ax.set_ylabel("hypervolume (normalised, per run)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    ax.set_title("Convergence")
+    return fig

@@ -1,0 +1,56 @@
+"""One run of a validated config: the run directory, the solver, the files (used by `run` and `sweep`)."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+from optim.config import LoadedConfig
+from optim.errors import InputError
+from optim.results import CONFIG_YAML, atomic_write_text, new_run_directory, write_run
+from optim.solvers import solve
+from optim.solvers.base import ProgressCallback, Result
+
+
+def resolved_config_yaml(loaded: LoadedConfig, problem) -> str:
+    """The config with every default filled in: running it again reproduces the run."""
+    import yaml
+
+    data = loaded.config.model_dump(mode="json")
+    data["problem"]["parameters"] = problem.parameters.model_dump(mode="json")
+    data["problem"]["variables"] = {v.name: [v.lower, v.upper] for v in problem.variables}
+    data["problem"]["objectives"] = problem.objective_names
+    data["problem"]["constraints"] = {
+        c.name: c.name in problem.constraint_names for c in problem.constraint_specs
+    }
+    return yaml.safe_dump(data, sort_keys=False, default_flow_style=None, allow_unicode=True)
+
+
+def execute_run(
+    loaded: LoadedConfig,
+    out: Path | None = None,
+    progress: ProgressCallback | None = None,
+    verbose: bool = False,
+    started: float | None = None,
+    announce: Callable[[Path], None] | None = None,
+) -> tuple[Path, Result, dict]:
+    """Solve ``loaded`` and write its run directory; return (directory, result, run.json content).
+
+    The resolved config is written first, run.json last: a directory without run.json is a run
+    that did not finish.
+    """
+    started = time.time() if started is None else started
+    problem = loaded.problem
+    if problem.n_var == 0:
+        raise InputError(f"{loaded.path}: problem '{problem.name}' has no design variables, so there is nothing to "
+                         f"optimise; use `optim analyze {loaded.path}` or `optim evaluate {loaded.path}`")
+    run_dir = new_run_directory(Path(loaded.config.output.root), loaded.run_name, out)
+    resolved = resolved_config_yaml(loaded, problem)
+    atomic_write_text(run_dir / CONFIG_YAML, resolved)
+    if announce is not None:
+        announce(run_dir)
+    settings = loaded.config.algorithm
+    result = solve(problem, settings, progress, verbose=verbose)
+    info = write_run(run_dir, problem, result, resolved, settings.seed, started)
+    return run_dir, result, info
