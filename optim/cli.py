@@ -71,8 +71,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = sub.add_parser("run", help="solve a config and write a run directory",
                          description="Solve the config's problem and write pareto.csv, history.csv, "
-                                     "config.yaml and run.json to a new run directory.")
-    add_config(run)
+                                     "config.yaml and run.json to a new run directory; or continue a killed "
+                                     "run with --resume RUN_DIR.")
+    run.add_argument("config", metavar="CONFIG", nargs="?", help="YAML config file, e.g. configs/qtt.yaml")
+    run.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
+                     help="override a config key before validation (value parsed as YAML); repeatable, "
+                          "e.g. --set algorithm.pop_size=50")
+    run.add_argument("--resume", type=Path, metavar="RUN_DIR",
+                     help="continue an interrupted or killed run from its checkpoint (its own config.yaml; "
+                          "ends with the same front as an uninterrupted run)")
     run.add_argument("--out", type=Path, metavar="DIR",
                      help="run directory (must not exist or be empty); default results/<config name>/run-<time>")
     run.add_argument("--seed", type=int, metavar="N", help="random seed (same as --set algorithm.seed=N)")
@@ -195,10 +202,34 @@ def _progress_printer(every: int, total: int | None):
     return report
 
 
+def _resume_target(args: argparse.Namespace) -> Path | None:
+    """The run directory of --resume, checked; None for a new run."""
+    if args.resume is None:
+        if args.config is None:
+            raise InputError("run: expected CONFIG (or --resume RUN_DIR)")
+        return None
+    if args.config is not None or args.overrides or args.seed is not None or args.out is not None:
+        raise InputError("--resume: give the run directory alone; its config.yaml fixes every setting")
+    run_dir = args.resume
+    if not (run_dir / "config.yaml").is_file():
+        raise InputError(f"--resume {run_dir}: not a run directory (no config.yaml)")
+    info_path = run_dir / "run.json"
+    if info_path.is_file():
+        try:
+            status = json.loads(info_path.read_text(encoding="utf-8")).get("status")
+        except json.JSONDecodeError:
+            status = None
+        if status == "completed":
+            raise InputError(f"--resume {run_dir}: the run is already completed; nothing to resume")
+    args.config = str(run_dir / "config.yaml")
+    return run_dir
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     from optim.runner import execute_run
 
     started = time.time()
+    resume = _resume_target(args)
     loaded, problem = _load(args, [f"algorithm.seed={args.seed}"] if args.seed is not None else [])
     config = loaded.config
     settings = config.algorithm
@@ -212,7 +243,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
     try:
-        run_dir, result, info = execute_run(loaded, args.out, progress, args.verbose, started, announce)
+        run_dir, result, info = execute_run(loaded, args.out, progress, args.verbose, started, announce, resume)
     finally:
         signal.signal(signal.SIGTERM, previous)
 

@@ -73,6 +73,19 @@ def _senses_from_run(run_json: Path) -> dict[str, str] | None:
     return {o["name"]: o["sense"] for o in info.get("objectives", [])}
 
 
+def _senses_from_config(config_yaml: Path) -> dict[str, str]:
+    """Senses of a run's objectives from its resolved config (a killed run has no run.json)."""
+    if not config_yaml.is_file():
+        return {}
+    from optim.config import load_config
+
+    try:
+        problem = load_config(config_yaml).problem
+    except InputError:
+        return {}
+    return {o.name: o.sense for o in problem.objectives}
+
+
 def _run_status(run_dir: Path) -> str:
     run_json = run_dir / RUN_JSON
     if not run_json.is_file():
@@ -94,7 +107,7 @@ def load_front(path: Path, group: str, senses: dict[str, str], allow_partial: bo
         status = _run_status(path)
         if status != "ok" and not allow_partial:
             raise InputError(f"{path}: run is {status}; its front may be partial (use --allow-partial to compare it)")
-        run_senses = _senses_from_run(path / RUN_JSON) or {}
+        run_senses = _senses_from_run(path / RUN_JSON) or _senses_from_config(path / "config.yaml")
         label = path.name
     else:
         csv = path

@@ -142,6 +142,7 @@ class NSGA2Options(StrictModel):
     crossover: SBXCrossover = Field(default_factory=SBXCrossover)
     mutation: PolynomialMutation = Field(default_factory=PolynomialMutation)
     eliminate_duplicates: bool = True
+    checkpoint_every: Int = Field(default=10, ge=0, description="generations between checkpoints; 0 = none")
 
 
 class NSGA2Settings(NSGA2Options):

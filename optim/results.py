@@ -140,8 +140,11 @@ def write_run(
 ) -> dict[str, Any]:
     """Write the four files of a run directory; return the run.json content."""
     io_start = time.perf_counter()
+    from optim.checkpoint import inject_fault
+
     atomic_write_text(run_dir / CONFIG_YAML, resolved_config_yaml)
     atomic_write_text(run_dir / PARETO_CSV, pareto_frame(problem, result).to_csv(index=False))
+    inject_fault("between_result_files")
     history = pd.DataFrame(result.history)
     atomic_write_text(run_dir / HISTORY_CSV, history.to_csv(index=False, na_rep=""))
     for name, rows in result.tables.items():

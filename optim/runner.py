@@ -6,6 +6,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+from optim.checkpoint import CHECKPOINT, Checkpoint
 from optim.config import LoadedConfig
 from optim.errors import InputError
 from optim.results import CONFIG_YAML, atomic_write_text, new_run_directory, write_run
@@ -34,23 +35,31 @@ def execute_run(
     verbose: bool = False,
     started: float | None = None,
     announce: Callable[[Path], None] | None = None,
+    resume: Path | None = None,
 ) -> tuple[Path, Result, dict]:
     """Solve ``loaded`` and write its run directory; return (directory, result, run.json content).
 
     The resolved config is written first, run.json last: a directory without run.json is a run
-    that did not finish.
+    that did not finish. With ``resume`` (a run directory whose config was loaded), the solver
+    continues from the directory's checkpoint and rewrites its result files.
     """
     started = time.time() if started is None else started
     problem = loaded.problem
     if problem.n_var == 0:
         raise InputError(f"{loaded.path}: problem '{problem.name}' has no design variables, so there is nothing to "
                          f"optimise; use `optim analyze {loaded.path}` or `optim evaluate {loaded.path}`")
-    run_dir = new_run_directory(Path(loaded.config.output.root), loaded.run_name, out)
     resolved = resolved_config_yaml(loaded, problem)
-    atomic_write_text(run_dir / CONFIG_YAML, resolved)
+    if resume is None:
+        run_dir = new_run_directory(Path(loaded.config.output.root), loaded.run_name, out)
+        atomic_write_text(run_dir / CONFIG_YAML, resolved)
+    else:
+        run_dir = Path(resume)
     if announce is not None:
         announce(run_dir)
     settings = loaded.config.algorithm
-    result = solve(problem, settings, progress, verbose=verbose)
+    checkpoint = Checkpoint(run_dir / CHECKPOINT)
+    result = solve(problem, settings, progress, verbose=verbose, checkpoint=checkpoint)
     info = write_run(run_dir, problem, result, resolved, settings.seed, started)
+    if not result.partial:
+        checkpoint.remove()
     return run_dir, result, info

@@ -15,20 +15,21 @@ from optim.solvers.base import ProgressCallback, Result
 GRADIENT_SOLVERS = ("nlp", "hybrid")
 
 
-def solve(problem: Problem, settings, progress: ProgressCallback | None = None, verbose: bool = False) -> Result:
-    """Run the solver ``settings.name`` on ``problem``."""
+def solve(problem: Problem, settings, progress: ProgressCallback | None = None, verbose: bool = False,
+          checkpoint=None) -> Result:
+    """Run the solver ``settings.name`` on ``problem`` (resuming from ``checkpoint`` if it holds a state)."""
     if settings.name == "nsga2":
         from optim.solvers.nsga2 import solve_nsga2
 
-        return solve_nsga2(problem, settings, progress)
+        return solve_nsga2(problem, settings, progress, checkpoint)
     if settings.name == "nlp":
         from optim.solvers.nlp import solve_nlp
 
-        return solve_nlp(problem, settings, progress, verbose)
+        return solve_nlp(problem, settings, progress, verbose, checkpoint)
     if settings.name == "hybrid":
         from optim.solvers.hybrid import solve_hybrid
 
-        return solve_hybrid(problem, settings, progress, verbose)
+        return solve_hybrid(problem, settings, progress, verbose, checkpoint)
     raise ValueError(f"unknown solver '{settings.name}'")  # the config's discriminator prevents this
 
 

@@ -13,11 +13,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from optim.checkpoint import Checkpoint
 from optim.config import HybridSettings
 from optim.pareto import non_dominated_mask, normalised_hypervolume, reference_point, sense_signs
 from optim.problem import Problem
 from optim.solvers.base import ProgressCallback, Result
-from optim.solvers.nlp import SubproblemCache
+from optim.solvers.nlp import StepLog, SubproblemCache
 from optim.solvers.nsga2 import solve_nsga2
 
 #: a polished point "improves" its start when it dominates it by more than this relative amount
@@ -31,15 +32,16 @@ def dominates_clearly(a: np.ndarray, b: np.ndarray, tolerance: float = IMPROVEME
 
 
 def solve_hybrid(problem: Problem, settings: HybridSettings, progress: ProgressCallback | None = None,
-                 verbose: bool = False) -> Result:
-    """NSGA-II, then IPOPT from each front point (see the module docstring)."""
-    first = solve_nsga2(problem, settings, progress)
+                 verbose: bool = False, checkpoint: Checkpoint | None = None) -> Result:
+    """NSGA-II, then IPOPT from each front point (see the module docstring); resumable."""
+    first = solve_nsga2(problem, settings, progress, checkpoint)
     signs = sense_signs([o.sense for o in problem.objectives])
     if first.partial or not len(first.X):
         first.extra["polish"] = "skipped: NSGA-II found no feasible front"
         return first
 
     cache = SubproblemCache(problem, settings.polish, verbose)
+    steps = StepLog(checkpoint, "polish", cache)
     rows: list[dict[str, object]] = []
     found_X, found_F, found_G = [first.X], [first.F], [first.G]
     improved = np.zeros(len(first.X), dtype=bool)
@@ -51,7 +53,7 @@ def solve_hybrid(problem: Problem, settings: HybridSettings, progress: ProgressC
             start_min = F_p * signs
             for k in range(problem.n_obj):
                 others = [j for j in range(problem.n_obj) if j != k]
-                solution = cache[k].solve(x_p, start_min[others])
+                solution = steps.solve(k, x_p, start_min[others])
                 seconds += solution.seconds
                 evaluation += solution.evaluation_seconds
                 calls += solution.function_calls

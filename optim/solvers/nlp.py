@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.stats import qmc
 
+from optim.checkpoint import Checkpoint
 from optim.config import IpoptSettings, NLPSettings
 from optim.pareto import non_dominated_mask, sense_signs
 from optim.problem import Problem
@@ -203,13 +204,40 @@ def _row(problem: Problem, step: int, phase: str, primary: int, epsilon, solutio
     return row
 
 
+class StepLog:
+    """Every subproblem solved so far, in order, saved to the checkpoint after each one.
+
+    The ε-constraint procedure is deterministic given its subproblems' solutions, so a resumed run
+    replays the logged solutions (no IPOPT call) and continues at the first unfinished subproblem.
+    """
+
+    def __init__(self, checkpoint: Checkpoint | None, key: str, cache: SubproblemCache) -> None:
+        self.checkpoint = checkpoint or Checkpoint(None)
+        self.key, self.cache = key, cache
+        self.steps: list[SubproblemSolution] = list(self.checkpoint.get(key, []))
+        self.replayed = len(self.steps)
+        self.position = 0
+
+    def solve(self, primary: int, x0: NDArray[np.float64], epsilon: NDArray[np.float64] | None = None
+              ) -> SubproblemSolution:
+        if self.position < len(self.steps):
+            solution = self.steps[self.position]
+        else:
+            solution = self.cache[primary].solve(x0, epsilon)
+            self.steps.append(solution)
+            self.checkpoint.put(self.key, self.steps)
+        self.position += 1
+        return solution
+
+
 def solve_nlp(problem: Problem, settings: NLPSettings, progress: ProgressCallback | None = None,
-              verbose: bool = False) -> Result:
-    """The ε-constraint front of ``problem`` (see the module docstring)."""
+              verbose: bool = False, checkpoint: Checkpoint | None = None) -> Result:
+    """The ε-constraint front of ``problem`` (see the module docstring); resumable from ``checkpoint``."""
     names = problem.objective_names
     primary = names.index(settings.primary_objective) if settings.primary_objective else 0
     signs = sense_signs([o.sense for o in problem.objectives])
     cache = SubproblemCache(problem, settings, verbose)
+    steps = StepLog(checkpoint, "nlp", cache)
     starts = starting_points(problem, settings.multistart, settings.seed)
 
     history: list[dict[str, object]] = []
@@ -239,7 +267,7 @@ def solve_nlp(problem: Problem, settings: NLPSettings, progress: ProgressCallbac
         for k in range(problem.n_obj):
             best: tuple[float, NDArray[np.float64], NDArray[np.float64]] | None = None
             for s, x0 in enumerate(starts):
-                solution = cache[k].solve(x0)
+                solution = steps.solve(k, x0)
                 ok, F = record("anchor", k, None, solution, f"optimum of {names[k]} (start {s + 1}/{len(starts)})")
                 if ok and (best is None or F[k] * signs[k] < best[0]):
                     best = (F[k] * signs[k], solution.x, F)
@@ -255,13 +283,13 @@ def solve_nlp(problem: Problem, settings: NLPSettings, progress: ProgressCallbac
         grid = epsilon_grid(ideal, nadir, settings.n_levels)
         x_warm = anchors[primary]
         for level, epsilon in enumerate(grid):
-            solution = cache[primary].solve(x_warm, epsilon)
+            solution = steps.solve(primary, x_warm, epsilon)
             label = f"ε level {level + 1}/{len(grid)}"
             ok, _ = record("level", primary, epsilon, solution, label)
             if not ok:
                 # one retry from each individual optimum before the level is given up
                 for x0 in anchors:
-                    retry = cache[primary].solve(x0, epsilon)
+                    retry = steps.solve(primary, x0, epsilon)
                     ok, _ = record("retry", primary, epsilon, retry, f"{label} retry")
                     if ok:
                         solution = retry
@@ -271,15 +299,17 @@ def solve_nlp(problem: Problem, settings: NLPSettings, progress: ProgressCallbac
     except KeyboardInterrupt:
         partial = True
     except _NoAnchor as missing:
-        return _result(problem, solutions, history, totals, cache, partial=False, failed=str(missing))
-    return _result(problem, solutions, history, totals, cache, partial=partial)
+        return _result(problem, solutions, history, totals, cache, partial=False, failed=str(missing),
+                       resumed=steps.replayed)
+    return _result(problem, solutions, history, totals, cache, partial=partial, resumed=steps.replayed)
 
 
 class _NoAnchor(Exception):
     """No starting point gave a feasible individual optimum."""
 
 
-def _result(problem, solutions, history, totals, cache, *, partial: bool, failed: str | None = None) -> Result:
+def _result(problem, solutions, history, totals, cache, *, partial: bool, failed: str | None = None,
+            resumed: int = 0) -> Result:
     if solutions:
         X = np.array([s[0] for s in solutions])
         F = np.array([s[1] for s in solutions])
@@ -309,5 +339,6 @@ def _result(problem, solutions, history, totals, cache, *, partial: bool, failed
             "solver": max(totals["seconds"] - totals["evaluation"], 0.0) + cache.build_seconds,
             "nlp_build": cache.build_seconds,
         },
-        extra={"epsilon_levels": len(levels), "levels_solve_succeeded": succeeded},
+        extra={"epsilon_levels": len(levels), "levels_solve_succeeded": succeeded,
+               "resumed_after_subproblems": resumed},
     )

@@ -8,6 +8,7 @@ reported, history is recorded and Ctrl-C stops cleanly with the front found so f
 
 from __future__ import annotations
 
+import pickle
 import time
 
 import numpy as np
@@ -17,10 +18,13 @@ from pymoo.operators.crossover.sbx import SBX
 from pymoo.operators.mutation.pm import PM
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 
+from optim.checkpoint import Checkpoint, inject_fault
 from optim.config import NSGA2Settings
 from optim.pareto import non_dominated_mask, normalised_hypervolume, reference_point, sense_signs
 from optim.problem import Problem
 from optim.solvers.base import ProgressCallback, Result
+
+CHECKPOINT_KEY = "nsga2"
 
 #: objective value handed to pymoo for a design the model cannot evaluate; such a design always
 #: violates a constraint, and pymoo ranks infeasible designs by violation only, so the value
@@ -40,12 +44,24 @@ class PymooAdapter(PymooProblem):
         self.signs = sense_signs([o.sense for o in problem.objectives])
         self.evaluation_seconds = 0.0
         self.n_evaluated = 0
+        #: evaluations violating each constraint, and those the model could not evaluate at all
+        self.infeasible: dict[str, int] = {}
+
+    def infeasible_report(self) -> dict[str, object]:
+        return {"evaluations": self.n_evaluated, "violating": dict(self.infeasible)}
 
     def _evaluate(self, x, out, *args, **kwargs):
         start = time.perf_counter()
         ev = self.problem.evaluate(x)
         self.evaluation_seconds += time.perf_counter() - start
         self.n_evaluated += x.shape[0]
+        for k, constraint in enumerate(self.problem.constraints):
+            count = int(np.sum(ev.G[:, k] > 0))
+            if count:
+                self.infeasible[constraint.name] = self.infeasible.get(constraint.name, 0) + count
+        undefined = int(np.sum(~np.all(np.isfinite(ev.F), axis=1)))
+        if undefined:
+            self.infeasible["model_not_evaluable"] = self.infeasible.get("model_not_evaluable", 0) + undefined
         F = ev.F * self.signs
         out["F"] = np.where(np.isfinite(F), F, UNDEFINED_OBJECTIVE)
         if self.problem.n_constr:
@@ -88,20 +104,50 @@ def _progress_line(problem: Problem, row: dict[str, float], total: int | None) -
             f"  front {int(row['front_size']):>4}  best {best}")
 
 
-def solve_nsga2(problem: Problem, settings: NSGA2Settings, progress: ProgressCallback | None = None) -> Result:
-    """Run NSGA-II; return the feasible non-dominated designs of the last population."""
-    adapter = PymooAdapter(problem)
-    algorithm = build_algorithm(settings)
-    termination = ("n_gen", settings.termination.n_gen) if settings.termination.n_gen else (
-        "n_eval", settings.termination.n_eval)
-    algorithm.setup(adapter, termination=termination, seed=settings.seed, verbose=False)
+def _save_state(checkpoint: Checkpoint, algorithm, adapter: PymooAdapter, history, fronts) -> None:
+    """The whole algorithm (population, random state, counters) without the problem it points at."""
+    algorithm.problem = None
+    try:
+        blob = pickle.dumps(algorithm, protocol=pickle.HIGHEST_PROTOCOL)
+    finally:
+        algorithm.problem = adapter
+    checkpoint.put(CHECKPOINT_KEY, {
+        "algorithm": blob, "history": list(history), "fronts": list(fronts),
+        "n_evaluated": adapter.n_evaluated, "evaluation_seconds": adapter.evaluation_seconds,
+        "infeasible": dict(adapter.infeasible),
+    })
 
+
+def solve_nsga2(problem: Problem, settings: NSGA2Settings, progress: ProgressCallback | None = None,
+                checkpoint: Checkpoint | None = None) -> Result:
+    """Run NSGA-II; return the feasible non-dominated designs of the last population.
+
+    With a ``checkpoint``, the algorithm's whole state is saved every ``checkpoint_every``
+    generations, and a run that has one resumes from it: same random state, same population, so
+    the resumed run ends with the same front as an uninterrupted one.
+    """
+    checkpoint = checkpoint or Checkpoint(None)
+    adapter = PymooAdapter(problem)
     history: list[dict[str, float]] = []
     fronts: list[np.ndarray] = []
+    state = checkpoint.get(CHECKPOINT_KEY)
+    if state is not None:
+        algorithm = pickle.loads(state["algorithm"])  # noqa: S301 - the run's own checkpoint
+        algorithm.problem = adapter
+        history, fronts = list(state["history"]), list(state["fronts"])
+        adapter.n_evaluated, adapter.evaluation_seconds = state["n_evaluated"], state["evaluation_seconds"]
+        adapter.infeasible.update(state["infeasible"])
+    else:
+        algorithm = build_algorithm(settings)
+        termination = ("n_gen", settings.termination.n_gen) if settings.termination.n_gen else (
+            "n_eval", settings.termination.n_eval)
+        algorithm.setup(adapter, termination=termination, seed=settings.seed, verbose=False)
+
     partial = False
     start = time.perf_counter()
     try:
         while algorithm.has_next():
+            inject_fault("mid_generation")
             algorithm.next()
             pop = algorithm.pop
             X, F = pop.get("X"), pop.get("F")
@@ -120,6 +166,8 @@ def solve_nsga2(problem: Problem, settings: NSGA2Settings, progress: ProgressCal
                     float(np.min(front_F[:, k]) * adapter.signs[k]) if len(front_F) else float("nan")
                 )
             history.append(row)
+            if settings.checkpoint_every and row["generation"] % settings.checkpoint_every == 0:
+                _save_state(checkpoint, algorithm, adapter, history, fronts)
             if progress is not None:
                 progress(_progress_line(problem, row, settings.termination.n_gen), row["generation"])
     except KeyboardInterrupt:
@@ -166,5 +214,7 @@ def solve_nsga2(problem: Problem, settings: NSGA2Settings, progress: ProgressCal
             "hypervolume_ideal_point": None if ideal is None else (ideal * signs).tolist(),
             "hypervolume_normalisation": "objectives scaled to [ideal, reference] of the union of all "
                                          "generations' fronts (natural sense); HV of the unit cube = 1",
+            "infeasible_evaluations": adapter.infeasible_report(),
+            "resumed_from_generation": len(state["history"]) if state is not None else None,
         },
     )

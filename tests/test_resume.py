@@ -1,0 +1,102 @@
+"""Killed runs resume exactly; incomplete run directories are recognisable and refused."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from optim.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+QTT = str(ROOT / "configs" / "qtt.yaml")
+SHORT = ["--set", "algorithm.pop_size=20", "--set", "algorithm.termination.n_gen=25",
+         "--set", "algorithm.checkpoint_every=5"]
+
+
+def optim(*args: str, kill_at: str | None = None) -> subprocess.CompletedProcess:
+    """`python -m optim …` in a child process, optionally SIGKILLed at a stage (optim.checkpoint.inject_fault)."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("_OPTIM")}
+    env.pop("OPTIM_KILL_AT", None)
+    if kill_at:
+        env["OPTIM_KILL_AT"] = kill_at
+    return subprocess.run([sys.executable, "-m", "optim", *args], cwd=ROOT, env=env, capture_output=True,
+                          text=True, timeout=300)
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("ref") / "run"
+    assert optim("run", QTT, "--out", str(out), "--quiet", *SHORT).returncode == 0
+    return out
+
+
+@pytest.mark.parametrize("stage", [
+    "after_checkpoint:1",     # right after the first checkpoint (generation 5)
+    "after_checkpoint:3",     # after the third (generation 15)
+    "mid_generation:13",      # inside generation 13, between two checkpoints
+    "between_result_files",   # the run finished: pareto.csv written, history.csv and run.json not
+])
+def test_sigkill_then_resume_gives_the_uninterrupted_front(tmp_path, uninterrupted, stage):
+    """SIGKILL at a given point, `run --resume`: pareto.csv and history.csv byte-identical to the uninterrupted run."""
+    out = tmp_path / "run"
+    killed = optim("run", QTT, "--out", str(out), "--quiet", *SHORT, kill_at=stage)
+    assert killed.returncode == -9
+    assert not (out / "run.json").exists()  # a killed run is recognisable: no run.json
+    resumed = optim("run", "--resume", str(out), "--quiet")
+    assert resumed.returncode == 0, resumed.stderr
+    for name in ("pareto.csv", "history.csv"):
+        assert (out / name).read_bytes() == (uninterrupted / name).read_bytes(), name
+    info = json.loads((out / "run.json").read_text())
+    assert info["status"] == "completed" and not (out / "checkpoint.pkl").exists()
+    assert info["evaluations"] == json.loads((uninterrupted / "run.json").read_text())["evaluations"]
+
+
+def test_nlp_resumes_at_the_next_unfinished_subproblem(tmp_path):
+    """Killed after 4 IPOPT subproblems, the ε-constraint run replays them and finishes with the same front."""
+    config = str(ROOT / "configs" / "qtt_nlp.yaml")
+    short = ["--set", "algorithm.n_levels=4", "--set", "algorithm.multistart=0"]
+    reference = tmp_path / "reference"
+    assert optim("run", config, "--out", str(reference), "--quiet", *short).returncode == 0
+    out = tmp_path / "killed"
+    assert optim("run", config, "--out", str(out), "--quiet", *short, kill_at="after_checkpoint:4").returncode == -9
+    resumed = optim("run", "--resume", str(out), "--quiet")
+    assert resumed.returncode == 0, resumed.stderr
+    assert (out / "pareto.csv").read_bytes() == (reference / "pareto.csv").read_bytes()
+    assert json.loads((out / "run.json").read_text())["resumed_after_subproblems"] == 4
+
+
+def test_resume_refuses_a_completed_run_and_extra_settings(uninterrupted, capsys):
+    """--resume of a finished run, or with a config or --set beside it, is bad input."""
+    assert main(["run", "--resume", str(uninterrupted)]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"error: --resume {uninterrupted}: the run is already completed; nothing to resume")
+    assert main(["run", QTT, "--resume", str(uninterrupted)]) == 2
+    assert "give the run directory alone" in capsys.readouterr().err
+    assert main(["run"]) == 2
+    assert capsys.readouterr().err.strip() == "error: run: expected CONFIG (or --resume RUN_DIR)"
+
+
+def test_compare_and_plot_refuse_an_incomplete_run(tmp_path, uninterrupted, capsys):
+    """A run directory without run.json is refused by compare and plot unless --allow-partial."""
+    out = tmp_path / "run"
+    optim("run", QTT, "--out", str(out), "--quiet", *SHORT, kill_at="between_result_files")
+    assert main(["compare", str(uninterrupted), str(out)]) == 2
+    message = capsys.readouterr().err.strip()
+    assert message == f"error: {out}: run is incomplete (no run.json: the run was killed or is still running); " \
+                      "its front may be partial (use --allow-partial to compare it)"
+    assert main(["plot", str(out), "--out", str(tmp_path / "p")]) == 2
+    assert main(["compare", str(uninterrupted), str(out), "--allow-partial"]) == 0
+
+
+def test_run_json_counts_infeasible_evaluations_by_reason(uninterrupted):
+    """run.json says how many evaluations violated each constraint (and how many could not be evaluated)."""
+    report = json.loads((uninterrupted / "run.json").read_text())["infeasible_evaluations"]
+    assert report["evaluations"] == 20 * 25
+    assert set(report["violating"]) <= {"leg_length_min", "leg_length_max", "conditioning", "r_B1_le_r_B2",
+                                        "h_B_le_h_PB", "alpha_4_le_alpha_3", "model_not_evaluable"}
+    assert sum(report["violating"].values()) > 0  # random initial designs break the orderings
