@@ -83,7 +83,7 @@ def test_resume_refuses_a_completed_run_and_extra_settings(uninterrupted, capsys
 
 def test_compare_and_plot_refuse_an_incomplete_run(tmp_path, uninterrupted, capsys):
     """A run directory without run.json is refused by compare and plot unless --allow-partial."""
-    out = tmp_path / "run"
+    out = tmp_path / "killed"
     optim("run", QTT, "--out", str(out), "--quiet", *SHORT, kill_at="between_result_files")
     assert main(["compare", str(uninterrupted), str(out)]) == 2
     message = capsys.readouterr().err.strip()
