@@ -8,8 +8,13 @@ aggregate in numpy. No Python loop over designs or poses.
 
 from __future__ import annotations
 
+import hashlib
 import os
+import shutil
+import subprocess
+import tempfile
 from collections.abc import Sequence
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -24,6 +29,49 @@ def default_threads() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+def jit_cache_dir() -> Path:
+    """Where compiled model functions are kept between runs (``OPTIM_CACHE`` or ~/.cache/optim)."""
+    return Path(os.environ.get("OPTIM_CACHE") or Path.home() / ".cache" / "optim") / "jit"
+
+
+def compiled(function: ca.Function) -> ca.Function:
+    """``function`` compiled to C and loaded back (``ca.external``), or ``function`` itself.
+
+    The SX virtual machine evaluates a QTT design-pose in about 8 µs; the same graph as C takes
+    about 3 µs (benchmarks: ``optim bench``). The shared library is cached by a hash of the
+    function's serialisation, so generations, runs and sweep cases reuse it; it is built with
+    ``-ffp-contract=off`` so that it computes the very operations the virtual machine does.
+    ``OPTIM_JIT=0`` (or no C compiler) falls back to the virtual machine.
+    """
+    if os.environ.get("OPTIM_JIT", "1") == "0":
+        return function
+    compiler = shutil.which(os.environ.get("CC", "cc")) or shutil.which("gcc")
+    if compiler is None:
+        return function
+    try:
+        key = hashlib.sha256(function.serialize().encode()).hexdigest()[:20]
+        name = f"{function.name()}_{key}"
+        library = jit_cache_dir() / f"{name}.so"
+        if not library.exists():
+            library.parent.mkdir(parents=True, exist_ok=True)
+            with tempfile.TemporaryDirectory() as work:
+                source = Path(work) / f"{name}.c"
+                renamed = ca.Function(name, function.sx_in(), function.call(function.sx_in()),
+                                      function.name_in(), function.name_out())
+                renamed.generate(source.name, {"with_header": False})
+                shutil.move(source.name, source)
+                target = Path(work) / f"{name}.so"
+                subprocess.run([compiler, "-O2", "-ffp-contract=off", "-fPIC", "-shared", str(source), "-o",
+                                str(target), "-lm"], check=True, capture_output=True, timeout=300)
+                fd, tmp = tempfile.mkstemp(dir=library.parent, suffix=".so.tmp")
+                os.close(fd)
+                shutil.copyfile(target, tmp)
+                os.replace(tmp, library)  # atomic: concurrent sweep cases never load a half-written file
+        return ca.external(name, str(library))
+    except (OSError, RuntimeError, subprocess.SubprocessError):
+        return function
+
+
 class BatchFunction:
     """Evaluate ``function`` column-wise over K columns, returning numpy arrays of shape (K, r, c).
 
@@ -36,8 +84,8 @@ class BatchFunction:
         Threads for ``Function.map(..., "thread", n)``; default: the available cores.
     """
 
-    def __init__(self, function: ca.Function, n_threads: int | None = None) -> None:
-        self.function = function
+    def __init__(self, function: ca.Function, n_threads: int | None = None, jit: bool = True) -> None:
+        self.function = compiled(function) if jit else function
         self.n_threads = n_threads or default_threads()
         self._maps: dict[int, ca.Function] = {}
 
