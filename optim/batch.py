@@ -81,24 +81,30 @@ class BatchFunction:
         A ``casadi.Function`` of one design at one operating point; every input is a column
         vector or matrix of fixed shape.
     n_threads
-        Threads for ``Function.map(..., "thread", n)``; default: the available cores.
+        Kept for the map's parallelisation; CasADi's thread map gives no speed-up here (measured,
+        BENCHMARKS.md), so the map is serial and the speed comes from compiled C and zero-copy
+        buffers.
+    jit
+        Compile the function to C (:func:`compiled`).
+
+    The mapped function is evaluated through CasADi's ``Function.buffer()``: numpy arrays are
+    handed over as memory views, no ``DM`` is built (building and converting DMs cost more than
+    the model itself). An input given 1-D is shared by every column (CasADi ``reduce_in``).
     """
 
     def __init__(self, function: ca.Function, n_threads: int | None = None, jit: bool = True) -> None:
         self.function = compiled(function) if jit else function
         self.n_threads = n_threads or default_threads()
-        self._maps: dict[int, ca.Function] = {}
+        self._maps: dict[tuple[int, tuple[int, ...]], ca.Function] = {}
 
-    def _mapped(self, k: int) -> ca.Function:
-        mapped = self._maps.get(k)
+    def _mapped(self, k: int, shared: tuple[int, ...]) -> ca.Function:
+        key = (k, shared)
+        mapped = self._maps.get(key)
         if mapped is None:
-            if self.n_threads > 1 and k > 1:
-                mapped = self.function.map(k, "thread", min(self.n_threads, k))
-            else:
-                mapped = self.function.map(k, "serial")
+            mapped = self.function.map(f"{self.function.name()}_map", "serial", k, list(shared), [])
             if len(self._maps) > 16:  # population sizes repeat; keep the cache small anyway
                 self._maps.clear()
-            self._maps[k] = mapped
+            self._maps[key] = mapped
         return mapped
 
     def __call__(self, *columns: NDArray[np.float64]) -> list[NDArray[np.float64]]:
@@ -107,24 +113,40 @@ class BatchFunction:
         Inputs may also be 1-D (shape (n_in,)): they are then the same for every row.
         """
         k = max(np.shape(c)[0] for c in columns if np.ndim(c) == 2)
+        shared = tuple(i for i, c in enumerate(columns) if np.ndim(c) == 1)
         args = []
         for index, column in enumerate(columns):
-            column = np.asarray(column, dtype=float)
+            # casadi is column-major: a (n_in, K) matrix is, in memory, a C-contiguous (K, n_in) array
+            column = np.ascontiguousarray(column, dtype=float)
             expected = self.function.size1_in(index) * self.function.size2_in(index)
-            if column.ndim == 1:
-                column = np.broadcast_to(column, (k, column.size))
-            if column.shape != (k, expected):
+            if column.shape != ((expected,) if index in shared else (k, expected)):
                 raise ValueError(
                     f"{self.function.name()}: input {index} has shape {column.shape}, expected ({k}, {expected})"
                 )
-            args.append(ca.DM(np.ascontiguousarray(column.T)))
-        results = self._mapped(k)(*args)
+            args.append(column)
+        mapped = self._mapped(k, shared)
+        if not all(mapped.sparsity_out(i).is_dense() for i in range(mapped.n_out())):
+            return self._call_dm(mapped, args, shared, k)
+        buffer, evaluate = mapped.buffer()
+        for index, arg in enumerate(args):
+            buffer.set_arg(index, memoryview(arg))
+        out = []
+        for index in range(mapped.n_out()):
+            rows, cols = self.function.size1_out(index), self.function.size2_out(index)
+            result = np.empty((k, cols, rows))
+            buffer.set_res(index, memoryview(result))
+            out.append(result)
+        evaluate()
+        return [result.transpose(0, 2, 1) for result in out]
+
+    def _call_dm(self, mapped: ca.Function, args, shared, k: int) -> list[NDArray[np.float64]]:
+        """The plain call, for functions with sparse outputs."""
+        results = mapped(*[ca.DM(a if i in shared else a.T) for i, a in enumerate(args)])
         if not isinstance(results, (list, tuple)):
             results = [results]
         out = []
         for index, value in enumerate(results):
             rows, cols = self.function.size1_out(index), self.function.size2_out(index)
-            # the map concatenates outputs horizontally: (rows, cols*k)
             out.append(np.asarray(value).reshape(rows, k, cols).transpose(1, 0, 2))
         return out
 
