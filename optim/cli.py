@@ -149,6 +149,14 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--out", type=Path, metavar="DIR", help="where the PNGs go (default: the first run's directory)")
     pl.add_argument("--allow-partial", action="store_true", help="plot runs that were interrupted")
 
+    be = sub.add_parser("bench", help="evaluation speed against its baselines, as ratios (BENCHMARKS.md)",
+                        description="Measure, in this process, the batch evaluation of each problem against a "
+                                    "per-design, per-pose Python loop and against the compiled model alone; with "
+                                    "no PROBLEM (or qtt) also the split of a default run, the scaling with "
+                                    "population and workspace samples, peak memory and sweep throughput.")
+    be.add_argument("problem", nargs="?", metavar="PROBLEM", help="one registered problem (default: all)")
+    be.add_argument("--quick", action="store_true", help="only the per-problem comparisons")
+
     sub.add_parser("list", help="the registered problems and the example configs")
     return parser
 
@@ -167,7 +175,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return EXIT_BAD_INPUT
     handlers = {"run": cmd_run, "evaluate": cmd_evaluate, "analyze": cmd_analyze, "compare": cmd_compare,
-                "sweep": cmd_sweep, "plot": cmd_plot, "list": cmd_list}
+                "sweep": cmd_sweep, "plot": cmd_plot, "bench": cmd_bench, "list": cmd_list}
     try:
         return handlers[args.command](args)
     except InputError as exc:
@@ -521,6 +529,19 @@ def cmd_plot(args: argparse.Namespace) -> int:
         print(f"wrote {path}")
     print("problem-specific figures (leg forces, stiffness maps, RMS curves, tensions, error sensitivities): "
           "`optim analyze CONFIG`")
+    return EXIT_OK
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from optim.bench import run_benchmarks
+    from optim.registry import PROBLEMS
+
+    if args.problem is not None and args.problem not in PROBLEMS:
+        from optim.errors import did_you_mean
+
+        raise InputError(f"bench: got '{args.problem}', expected one of {', '.join(PROBLEMS)}"
+                         f"{did_you_mean(args.problem, PROBLEMS)}")
+    run_benchmarks(args.problem, full=not args.quick)
     return EXIT_OK
 
 
