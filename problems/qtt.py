@@ -223,8 +223,9 @@ class QTTDimensionalProblem(Problem):
 
     - ``leg_length_min`` / ``leg_length_max``: every leg within [2/3, 4/3] of its zero-pose length
       over the workspace: ``g = 1 − (l/l0)/(2/3)``, ``g = (l/l0)/(4/3) − 1``;
-    - ``conditioning``: the worst condition number below ``condition_number_limit``,
-      ``g = log10(κ/κ_limit)``; a singular or degenerate design gets a large finite violation;
+    - ``conditioning``: the worst Frobenius condition measure κ_F (smooth, so that the NLP can use
+      the same constraint; κ₂/6 ≤ κ_F ≤ κ₂) below ``condition_number_limit``,
+      ``g = log10(κ_F/κ_limit)``; a singular or degenerate design gets a large finite violation;
     - the orderings of eq (18), each switchable: ``r_B1_le_r_B2`` (on), ``h_B_le_h_PB`` (on),
       ``alpha_4_le_alpha_3`` (on), ``r_B2_le_r_P`` (off: it contradicts Table 2's lower limits and
       Table 3), ``alpha_6_le_alpha_5`` (off: Table 3 breaks it, 63.6° > 58.6°); ``g = lhs/rhs − 1``.
@@ -374,10 +375,13 @@ class QTTDimensionalProblem(Problem):
         n = len(next(iter(X.values())))
         with np.errstate(invalid="ignore", divide="ignore"):
             objectives, constraints = self.aggregate_terms(*self._terms(raw, X, NUMPY), n)
-        # the 2-norm condition number needs singular values: numeric only (not smooth)
-        kappa = condition_numbers(raw["jacobian_h"])
-        singular = ~np.all(np.isfinite(kappa), axis=1) | ~np.all(np.isfinite(raw["kappa_F"]), axis=1)
-        objectives["max_condition_number"] = np.max(kappa, axis=1)
+        singular = ~np.all(np.isfinite(raw["kappa_F"]), axis=1)
+        if "max_condition_number" in self.objective_names:
+            # the 2-norm condition number needs singular values (numeric only, not smooth); the SVD is
+            # two thirds of the evaluation's cost (optim bench), so it is done only when asked for
+            kappa = condition_numbers(raw["jacobian_h"])
+            singular |= ~np.all(np.isfinite(kappa), axis=1)
+            objectives["max_condition_number"] = np.max(kappa, axis=1)
         for name in objectives:
             objectives[name] = np.where(singular, np.nan, objectives[name])
         constraints["conditioning"] = np.where(singular, np.inf, constraints["conditioning"])
