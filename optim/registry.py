@@ -17,6 +17,7 @@ PROBLEMS: dict[str, str] = {
     "qtt": "problems.qtt:QTTDimensionalProblem",
     "qtt_section": "problems.qtt_section:QTTSectionProblem",
     "gbt": "problems.gbt:GBTPositionerProblem",
+    "fast_reflector": "problems.fast_reflector:FASTReflectorProblem",
 }
 
 

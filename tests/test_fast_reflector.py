@@ -1,0 +1,466 @@
+"""FAST active reflector: the 3-PSS mechanism and the fitting accuracy of its panels.
+
+Tang, Wang & Wang (2003), Chin. J. Astron. Astrophys. 3(6): §3 (kinematics, eq 1–13), §4 (error
+model, eq 14–17), §5 (fitting errors, eq 18–38, Figs 6–9), §6. Readings: problems/fast_reflector.py.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pandas as pd
+import pytest
+from scipy.optimize import brentq
+
+from optim.cli import main
+from problems.fast_reflector import (
+    PAPER_LIMIT_2D_M,
+    PAPER_RMS_1D_MM,
+    FASTReflectorProblem,
+    deviation_profile,
+)
+from problems.pss import PSSMechanism, platform_joints, triangle_points
+from tests.helpers import cli_error
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = ROOT / "configs" / "fast_reflector.yaml"
+MEASURES = ["rms_1d_mm", "rms_2d_mm", "rms_1d_composite_mm", "rms_2d_composite_mm"]
+K, F = 300.0, 0.467 * 300.0
+#: the paper's mechanism at sl = 7.5 m: r = sl − M = 7 m, R = r, l = r/2 (eq 29)
+R_PLATFORM, R_BASE, LINK = 7.0, 7.0, 3.5
+
+
+@pytest.fixture(scope="module")
+def problem() -> FASTReflectorProblem:
+    return FASTReflectorProblem()
+
+
+@pytest.fixture(scope="module")
+def table(problem) -> pd.DataFrame:
+    return problem.rms_table(np.arange(4.0, 10.0 + 1e-9, 0.25))
+
+
+@pytest.fixture(scope="module")
+def mechanism() -> PSSMechanism:
+    return PSSMechanism(R_PLATFORM, R_BASE, LINK)
+
+
+def workspace_poses(n: int, seed: int) -> np.ndarray:
+    """Poses over a workspace wider than the reflector needs: z ± 0.5 m about home (stroke 0.65 m), tilts ±5°."""
+    rng = np.random.default_rng(seed)
+    return np.column_stack([LINK + rng.uniform(-0.5, 0.5, n), np.deg2rad(rng.uniform(-5, 5, (n, 2)))])
+
+
+def rotation_np(alpha: float, beta: float) -> np.ndarray:
+    """R1 = Ry(β)·Rx(α) written out independently of problems.pss (eq 2)."""
+    ca_, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
+    return np.array([[cb, sb * sa, sb * ca_], [0, ca_, -sa], [-sb, cb * sa, cb * ca_]])
+
+
+def link_lengths_np(q: np.ndarray, z_in: np.ndarray) -> np.ndarray:
+    """|A_i − B_i| (eq 5–6) for the nominal mechanism, independent of problems.pss."""
+    a = np.array(triangle_points(R_PLATFORM))
+    b = np.array(triangle_points(R_BASE))
+    A = rotation_np(q[1], q[2]) @ a + np.array([[0.0], [0.0], [q[0]]])
+    B = b + np.vstack([np.zeros((2, 3)), z_in[None, :]])
+    return np.linalg.norm(A - B, axis=0)
+
+
+# -- mechanism (§3–§4) -----------------------------------------------------------------------------
+
+
+def test_ik_then_fk_is_the_identity_over_the_workspace(mechanism):
+    """IK (eq 7) ∘ FK (eq 8) = identity on 2000 poses, z ± 0.5 m, α, β ∈ ±5°.
+
+    Newton from the linearisation about home converges in ≤ 3 steps everywhere; tolerance 1e-11 m
+    and rad (the FK stops at a residual of 1e-12 m; J_q's conditioning ~ r/l keeps the pose error
+    within a factor of 10).
+    """
+    q = workspace_poses(2000, seed=1)
+    z_in = mechanism.inverse_kinematics(q)
+    result = mechanism.forward_kinematics(z_in)
+    assert result.converged.all() and result.message == "converged: 2000 of 2000"
+    assert result.iterations.max() <= 3
+    np.testing.assert_allclose(result.q, q, atol=1e-11, rtol=0)
+    np.testing.assert_allclose(mechanism.inverse_kinematics(result.q), z_in, atol=1e-11, rtol=0)
+
+
+def test_fk_reports_inputs_outside_the_workspace(mechanism):
+    """A slider 20 m above the others cannot be reached by 3.5 m links: reported, not raised, not NaN-silent."""
+    result = mechanism.forward_kinematics(np.array([[0.0, 0.0, 0.1], [0.0, 0.0, 20.0]]))
+    assert result.converged.tolist() == [True, False]
+    assert result.iterations[1] == 20
+    assert result.message.startswith("not converged: 1 of 2 input vectors (largest residual ")
+    assert result.message.endswith("m); the inputs may be outside the workspace (a link cannot reach its slider)")
+
+
+def test_eq_7_coefficients_and_its_two_misprints():
+    """Eq (7)'s A_ij against the vector form of eq (5)–(6) at a general pose.
+
+    Seven coefficients hold as printed; A_13 is printed +r(sβ + √3cβsα)/2 + z but is −r(…)/2 + z,
+    and A_21 is printed R − r(cβ + √3sβsα)/2 but is (R − r(…))/2. Tolerance 1e-12 m (round-off).
+    """
+    r, R, z, alpha, beta = 7.0, 6.0, 3.2, 0.07, -0.05
+    A = np.array(platform_joints(ca.DM([z, alpha, beta]), triangle_points(r)))
+    B = np.array(triangle_points(R))
+    ca_, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
+    s3 = math.sqrt(3)
+    printed = {
+        "A11": (R - r * (cb - s3 * sb * sa)) / 2, "A12": -s3 * (R - r * ca_) / 2,
+        "A13": r * (sb + s3 * cb * sa) / 2 + z,
+        "A21": R - r * (cb + s3 * sb * sa) / 2, "A22": s3 * (R - r * ca_) / 2,
+        "A23": -r * (sb - s3 * cb * sa) / 2 + z,
+        "A31": -R + r * cb, "A32": 0.0, "A33": r * sb + z,
+    }
+    geometry = {f"A{i + 1}1": B[0, i] - A[0, i] for i in range(3)}
+    geometry |= {f"A{i + 1}2": B[1, i] - A[1, i] for i in range(3)}
+    geometry |= {f"A{i + 1}3": A[2, i] for i in range(3)}
+    for name in ("A11", "A12", "A22", "A23", "A31", "A32", "A33"):
+        assert geometry[name] == pytest.approx(printed[name], abs=1e-12), name
+    assert geometry["A13"] == pytest.approx(-r * (sb + s3 * cb * sa) / 2 + z, abs=1e-12)
+    assert geometry["A21"] == pytest.approx((R - r * (cb + s3 * sb * sa)) / 2, abs=1e-12)
+    assert abs(geometry["A13"] - printed["A13"]) > 0.1 and abs(geometry["A21"] - printed["A21"]) > 1.0
+
+
+def test_velocity_jacobians_against_finite_differences(mechanism):
+    """J_q = ∂l/∂q and J_p = −∂l/∂ṗ (eq 9, 12–13), and q̇ = J_q⁻¹J_p ṗ against differences of the FK.
+
+    Central differences with h = 1e-6 (truncation ~h² ≈ 1e-12, round-off ~1e-16/h ≈ 1e-10): tolerance
+    1e-7 relative. Eq (13) as printed (columns (v×w)_x, (v×w)_y) is exact at β = 0 and off by
+    O(β) elsewhere, as the exact angular velocity of R1 = Ry(β)Rx(α) predicts.
+    """
+    h = 1e-6
+    q_all = workspace_poses(5, seed=2)
+    J_q, J_p, _ = mechanism.jacobians(q_all)
+    for k, q in enumerate(q_all):
+        z_in = mechanism.inverse_kinematics(q[None, :])[0]
+        dl_dq = np.column_stack([(link_lengths_np(q + h * e, z_in) - link_lengths_np(q - h * e, z_in)) / (2 * h)
+                                 for e in np.eye(3)])
+        dl_dz = np.column_stack([(link_lengths_np(q, z_in + h * e) - link_lengths_np(q, z_in - h * e)) / (2 * h)
+                                 for e in np.eye(3)])
+        np.testing.assert_allclose(J_q[k], dl_dq, rtol=1e-7, atol=1e-8)
+        np.testing.assert_allclose(J_p[k], -dl_dz, rtol=1e-7, atol=1e-8)
+        fk = [mechanism.forward_kinematics(np.array([z_in + s * h * e])).q[0] for e in np.eye(3) for s in (1, -1)]
+        dq_dz = np.column_stack([(fk[2 * j] - fk[2 * j + 1]) / (2 * h) for j in range(3)])
+        np.testing.assert_allclose(np.linalg.solve(J_q[k], J_p[k]), dq_dz, rtol=1e-6, atol=1e-7)
+
+    level = np.array([[3.6, 0.04, 0.0], [3.6, 0.04, 0.08]])
+    J_level, _, _ = mechanism.jacobians(level)
+    a = np.array(triangle_points(R_PLATFORM))
+    for k, expected_equal in ((0, True), (1, False)):
+        z, alpha, beta = level[k]
+        z_in = mechanism.inverse_kinematics(level[k][None, :])[0]
+        A = rotation_np(alpha, beta) @ a + np.array([[0], [0], [z]])
+        B = np.array(triangle_points(R_BASE)) + np.vstack([np.zeros((2, 3)), z_in[None, :]])
+        w = (A - B) / LINK
+        vw = np.cross((rotation_np(alpha, beta) @ a).T, w.T)
+        printed = np.column_stack([w[2], vw[:, 0], vw[:, 1]])  # eq (13) as printed
+        assert np.allclose(printed, J_level[k], atol=1e-12) is expected_equal
+
+
+def test_eq_17_output_error_against_the_perturbed_mechanism(mechanism):
+    """δq = J_q⁻¹(δl − J_e δe) (eq 17) against the FK of a mechanism with those joint/link/input errors.
+
+    Errors ~N(0, (20 µm)²) on all 18 joint coordinates (actuator inputs included as the z of δb_i)
+    and the 3 links. The linear model is exact to second order: the gap is below 1e-3 of |δq| here,
+    and shrinks fourfold when the errors are halved (tolerance: ratio 4 ± 0.5).
+    """
+    q = workspace_poses(6, seed=3)
+    z_in = mechanism.inverse_kinematics(q)
+    gaps = {}
+    for scale in (20e-6, 10e-6):
+        gaps[scale] = []
+        for k in range(len(q)):
+            local = np.random.default_rng(100 + k)
+            da, db, dl = (local.normal(0, 1, (3, 3)), local.normal(0, 1, (3, 3)), local.normal(0, 1, 3))
+            perturbed = PSSMechanism(R_PLATFORM, R_BASE, LINK, platform_joint_errors_m=scale * da,
+                                     base_joint_errors_m=scale * db, link_length_errors_m=scale * dl)
+            result = perturbed.forward_kinematics(z_in[k][None, :])
+            assert result.converged[0]
+            de = np.concatenate([np.concatenate([scale * da[:, i], scale * db[:, i]]) for i in range(3)])
+            linear = mechanism.output_error(q[k][None, :], (scale * dl)[None, :], de[None, :])[0]
+            actual = result.q[0] - q[k]
+            assert np.linalg.norm(actual - linear) < 1e-3 * np.linalg.norm(actual)
+            gaps[scale].append(np.linalg.norm(actual - linear))
+    ratio = np.array(gaps[20e-6]) / np.array(gaps[10e-6])
+    assert np.all(np.abs(ratio - 4.0) < 0.5)
+
+
+# -- reflector geometry (§5.1.1–§5.1.2) ---------------------------------------------------------------
+
+
+def test_sphere_paraboloid_deviation_zero_where_they_meet_and_by_direct_geometry():
+    """ΔK (eq 21–23) is zero at the vertex and where eq (18) meets eq (19), and matches a direct solve.
+
+    With f = 0.467 K they meet at y'' = K√(2a − 1)/a, a = K/4f: 148.97 m, the 300 m rim (the reason for
+    the default; 0.476 K leaves the rim 0.71 m outside the sphere, 0.4611 K 0.41 m inside). Direct
+    computation: the paraboloid point on the ray S→(sphere point) by root finding on the ray
+    parameter, to 1e-9 m. The largest ΔK over the aperture, 654.1 mm, is the actuator stroke needed.
+    """
+    a = K / (4 * F)
+    meet = K * math.sqrt(2 * a - 1) / a
+    assert meet == pytest.approx(148.969, abs=1e-3)
+    assert deviation_profile(np.array([0.0, meet]), K, F) == pytest.approx([0.0, 0.0], abs=1e-9)
+    for y in (12.0, 60.0, 112.0, 149.9):
+        theta = math.asin(y / K)
+        t = brentq(lambda t, th=theta: (K - t * math.cos(th)) - (t * math.sin(th)) ** 2 / (4 * F), 200.0, 400.0,
+                   xtol=1e-13)
+        assert deviation_profile(np.array([y]), K, F)[0] == pytest.approx(K - t, abs=1e-9)
+    profile = deviation_profile(np.linspace(0.0, 150.0, 30001), K, F)
+    assert profile.max() * 1e3 == pytest.approx(654.11, abs=0.01)
+    assert deviation_profile(np.array([150.0]), K, 0.476 * K)[0] == pytest.approx(-0.710, abs=1e-3)
+    assert deviation_profile(np.array([150.0]), K, 0.4611 * K)[0] == pytest.approx(0.414, abs=1e-3)
+
+
+def test_actuator_inputs_are_the_deviation_at_the_supports(problem):
+    """The model's ΔK_3 (centre support in the meridian reading) is the deviation at the panel centre (eq 23)."""
+    theta = np.array([0.0, 0.1, 0.3, 0.5])
+    raw = problem.evaluate_panels({"side_length_m": np.array([7.5])}, theta)
+    np.testing.assert_allclose(raw["delta_K"][0, :, 2], deviation_profile(K * np.sin(theta), K, F), atol=1e-12)
+
+
+# -- against the paper (§5, Figs 7 and 9) ------------------------------------------------------------
+
+
+def test_1d_rms_at_7_5_m_against_fig_7(problem, table):
+    """Fig 7, §5.1.5: 1D RMS 3.75 mm at sl = 7.5 m. We get 5.00 mm: 33 % above (tolerance asserted: 35 %).
+
+    Reading: meridian supports, the full 3-PSS FK, a continuous panel distribution over 0–150 m.
+    The gap is structural, not numerical: the FK moves the platform centre by the mean of the
+    three inputs, so the vertex panel's centre sits −(2/3)ΔK_1 = −κ r²/4 off the paraboloid
+    (κ = 1/2f − 1/K), checked here to 0.3 % and (mechanism effects) to 10 nm. The paper's value
+    needs r² smaller by 3/4 (e.g. r = (√3/2)(sl − M)), which eq (29) does not say. f does not
+    explain it: 0.476 K and 0.4611 K change the RMS by +2.8 % and −1.0 %.
+    """
+    value = float(table.set_index("side_length_m").loc[7.5, "rms_1d_mm"])
+    assert value == pytest.approx(4.999, abs=0.01)
+    assert abs(value - PAPER_RMS_1D_MM) / PAPER_RMS_1D_MM < 0.35
+    raw = problem.evaluate_panels({"side_length_m": np.array([7.5])}, np.array([0.0]))
+    e_vertex, dK = raw["e_1d"][0, 0], raw["delta_K"][0, 0]
+    assert e_vertex == pytest.approx(-(2 / 3) * dK[0], abs=1e-8)
+    assert e_vertex == pytest.approx(-(1 / (2 * F) - 1 / K) * R_PLATFORM**2 / 4, rel=3e-3)
+    for ratio, change in ((0.476, 0.028), (0.4611, -0.010)):
+        other = FASTReflectorProblem({"focal_ratio": ratio}).design_values({"side_length_m": 7.5})["rms_1d_mm"]
+        assert other / value - 1 == pytest.approx(change, abs=0.002)
+
+
+def test_2d_rms_against_the_1d_and_fig_9(problem, table):
+    """§5.2.4 says the 2D RMS is above the 1D at every sl; under eq (30)–(37) it is below, 2D/1D = 0.59.
+
+    Why: a panel's 2D error is the mean thickness of its error region (eq 37) and the 1D its
+    thickness at the centre, where a curvature mismatch puts the largest one (e ∝ s²/2 − r²/4 on
+    |s| ≤ √3r/2 gives 0.589). Pinned: the ratio 0.59 ± 0.01 at every side length 4–10 m, and
+    per panel the 2D error never exceeds the largest |Δe| of its section. The 3-D support reading
+    keeps 2D below 1D (3.98 vs 6.14 mm at 7.5 m).
+    """
+    ratio = table["rms_2d_mm"] / table["rms_1d_mm"]
+    assert np.all(np.abs(ratio - 0.59) < 0.01)
+    assert np.all(table["rms_2d_composite_mm"] < table["rms_1d_composite_mm"])
+    raw = problem.evaluate_panels({"side_length_m": np.array([4.0, 7.5, 10.0])})
+    assert np.all(raw["e_2d"] <= np.abs(raw["ray_error"]).max(axis=-1) + 1e-5)
+    spatial = FASTReflectorProblem({"support_deviation": "spatial"}).design_values({"side_length_m": 7.5})
+    assert spatial["rms_2d_mm"] == pytest.approx(3.975, abs=0.01) and spatial["rms_1d_mm"] == pytest.approx(
+        6.142, abs=0.01)
+
+
+def test_largest_side_length_meeting_3_75_mm(problem):
+    """Fig 9 and §6: in 2D the side length must be below 7.0 m for 3.75 mm (5 GHz).
+
+    Here (pure 2D, eq 38) 8.394 m, above the paper's limit (see the test above for why the 2D is
+    smaller than the paper's); with the 1 mm actuator errors (worst case, §5.2.3) 7.722 m; in 1D
+    6.563 m (paper: 7.5 m meets it) and 5.838 m with the actuator errors. Pinned to 1 mm of side
+    length; the paper's statement holds only for the 1D measures here.
+    """
+    limits = {name: problem.largest_side_length(name) for name in MEASURES}
+    expected = {"rms_1d_mm": 6.563, "rms_2d_mm": 8.394, "rms_1d_composite_mm": 5.838, "rms_2d_composite_mm": 7.722}
+    for name, value in expected.items():
+        assert limits[name] == pytest.approx(value, abs=1e-3), name
+    assert limits["rms_2d_mm"] > PAPER_LIMIT_2D_M and limits["rms_1d_mm"] < PAPER_LIMIT_2D_M
+    assert problem.largest_side_length("rms_1d_mm", requirement_mm=0.1) is None
+    assert problem.largest_side_length("rms_1d_mm", requirement_mm=50.0) == 10.0
+
+
+def test_rms_grows_monotonically_and_as_the_square_of_r(table):
+    """Figs 7, 9: the RMS grows with sl; here as (sl − M)² — the error of a curvature mismatch over a panel.
+
+    Every measure strictly increases over 4–10 m in 0.25 m steps; the pure 1D and 2D are (sl − M)²
+    times a constant to 1.5 %, so their log-log slope is 2 sl/(sl − M) (2.29 at 4 m, → 2 for large
+    panels); tolerance 3 % on the slope between 4 and 4.25 m.
+    """
+    for name in MEASURES:
+        assert np.all(np.diff(table[name]) > 0), name
+    r2 = (table["side_length_m"] - 0.5) ** 2
+    for name in ("rms_1d_mm", "rms_2d_mm"):
+        scaled = table[name] / r2
+        assert scaled.max() / scaled.min() < 1.015
+        slope = np.log(table[name].iloc[1] / table[name].iloc[0]) / np.log(4.25 / 4.0)
+        assert slope == pytest.approx(2 * 4.125 / 3.625, rel=0.03)
+
+
+def test_composite_worst_case_adds_the_actuator_error(problem):
+    """Eq (28), worst case over |δz_j| ≤ 1 mm: the centre moves by the mean of δz (J_q⁻¹J_p ≈ rows of 1/3).
+
+    So each panel's 1D composite is |Δe| + 1 mm to 5e-5 mm (the smooth |·| adds ε²/2(|Δe| + δz) on
+    values ≥ 1 mm, far from its kink; the log-sum-exp's runner-up is 2/3 mm below the worst); the 2D
+    composite lies between the 2D error + 0.5 mm and it + 4/3 mm (the section's largest barycentric
+    sum). The printed δz = [1, 1, 1] mm (model all_equal) shifts every panel by +1 mm instead, which
+    *lowers* the RMS (the errors are of both signs).
+    """
+    raw = problem.evaluate_panels({"side_length_m": np.array([7.5])})
+    e = raw["e_1d"][0]
+    np.testing.assert_allclose(raw["e_1d_composite"][0], np.abs(e) + 1e-3, atol=5e-8)
+    assert np.all(raw["e_2d_composite"][0] > raw["e_2d"][0] + 0.5e-3)
+    assert np.all(raw["e_2d_composite"][0] < raw["e_2d"][0] + 4e-3 / 3)
+    equal = FASTReflectorProblem({"input_error": {"model": "all_equal"}}).design_values({"side_length_m": 7.5})
+    assert equal["rms_1d_composite_mm"] == pytest.approx(4.580, abs=0.01)
+    assert equal["rms_1d_composite_mm"] < equal["rms_1d_mm"]
+
+
+def test_panel_count_and_mechanism_independence(problem):
+    """Panels to tile the cap (cap area / hexagon area): 518.4 at 7.5 m; the whole 500 m reflector 1731 (§2: ~2000).
+
+    The fitting error does not depend on the link length l (the links stay within 0.1° of the axis):
+    l = r/4 and l = 2r change the 1D RMS by < 5e-4 mm.
+    """
+    assert problem.design_values({"side_length_m": 7.5})["n_panels"] == pytest.approx(518.41, abs=0.01)
+    whole = FASTReflectorProblem({"aperture_diameter_m": 500.0}).design_values({"side_length_m": 7.5})
+    assert whole["n_panels"] == pytest.approx(1730.5, abs=0.1)
+    base = problem.design_values({"side_length_m": 7.5})["rms_1d_mm"]
+    for ratio in (0.25, 2.0):
+        other = FASTReflectorProblem({"link_length_ratio": ratio}).design_values({"side_length_m": 7.5})
+        assert abs(other["rms_1d_mm"] - base) < 5e-4
+
+
+# -- the two evaluation paths --------------------------------------------------------------------------
+
+
+def symbolic_values(problem: FASTReflectorProblem):
+    x = ca.MX.sym("x", problem.n_var)
+    objectives, constraints = problem.symbolic_terms(x)
+    outputs = [ca.mmax(objectives[o.name]) for o in problem.objectives]
+    outputs += [ca.mmax(constraints[c.name]) for c in problem.constraints]
+    gradient = ca.jacobian(objectives[problem.objectives[0].name], x)
+    return ca.Function("values", [x], outputs), ca.Function("gradient", [x], [gradient])
+
+
+@pytest.mark.parametrize("settings", [
+    {},
+    {"design_variables": ["side_length_m", "edge_margin_m"], "error_span": "panel", "support_deviation": "spatial"},
+])
+def test_symbolic_and_numeric_agree(settings):
+    """DESIGN.md §3: the NLP's graph and the numeric batch agree to 1e-9 relative, and its gradient is exact.
+
+    Every objective and constraint active. The gradient of the first objective through the
+    unrolled Newton FK against central differences of the numeric path: h = 1e-3 m, as each Δe is a
+    difference of two ~300 m distances (round-off ~3e-14 m, i.e. ~1e-6 of the derivative at h = 1e-5)
+    while the RMS is nearly quadratic in sl (truncation ~1e-9); tolerance 1e-6 relative.
+    """
+    problem = FASTReflectorProblem(settings, objectives=[*MEASURES, "n_panels"],
+                                   constraints={"meets_requirement": True})
+    values, gradient = symbolic_values(problem)
+    rng = np.random.default_rng(5)
+    X = problem.xl + rng.random((4, problem.n_var)) * (problem.xu - problem.xl)
+    ev = problem.evaluate(X)
+    for i, x in enumerate(X):
+        symbolic = np.array([float(v) for v in values(x)])
+        np.testing.assert_allclose(symbolic, np.concatenate([ev.F[i], ev.G[i]]), rtol=1e-9, atol=1e-12)
+        h = 1e-3
+        numeric = [(problem.evaluate((x + h * e)[None, :]).F[0, 0] - problem.evaluate((x - h * e)[None, :]).F[0, 0])
+                   / (2 * h) for e in np.eye(problem.n_var)]
+        np.testing.assert_allclose(np.array(gradient(x)).ravel(), numeric, rtol=1e-6)
+
+
+def test_vectorised_and_single_design_evaluation_agree(problem):
+    """A population and its designs one by one give identical objectives and constraints."""
+    X = np.linspace(4.0, 10.0, 7)[:, None]
+    together = problem.evaluate(X)
+    for i in range(len(X)):
+        alone = problem.evaluate(X[i:i + 1])
+        np.testing.assert_allclose(alone.F[0], together.F[i], rtol=1e-13)
+        np.testing.assert_allclose(alone.G[0], together.G[i], rtol=1e-13)
+
+
+def test_unconverged_forward_kinematics_makes_the_design_infeasible():
+    """One Newton step leaves a 2e-10 m residual: feasible at the default 1e-9 m tolerance, infeasible at 1e-12 m."""
+    design = np.array([[7.5]])
+    loose = FASTReflectorProblem({"newton_iterations": 1}).evaluate(design)
+    tight = FASTReflectorProblem({"newton_iterations": 1, "fk_tolerance_m": 1e-12}).evaluate(design)
+    assert loose.feasible[0] and not tight.feasible[0]
+    assert FASTReflectorProblem({"newton_iterations": 2, "fk_tolerance_m": 1e-12}).evaluate(design).feasible[0]
+
+
+# -- the command line ------------------------------------------------------------------------------------
+
+
+def test_nsga2_run_gives_a_front(tmp_path):
+    """A short NSGA-II run: a feasible front, RMS rising as the panel count falls, reproduced on re-evaluation."""
+    out = tmp_path / "run"
+    assert main(["run", str(CONFIG), "--out", str(out), "--quiet", "--set", "algorithm.pop_size=16",
+                 "--set", "algorithm.termination.n_gen=8"]) == 0
+    front = pd.read_csv(out / "pareto.csv").sort_values("side_length_m")
+    assert list(front.columns) == ["side_length_m", "rms_2d_mm", "n_panels", "g_actuator_stroke",
+                                   "g_forward_kinematics"]
+    assert len(front) >= 8
+    assert np.all(np.diff(front["rms_2d_mm"]) > 0) and np.all(np.diff(front["n_panels"]) < 0)
+    problem = FASTReflectorProblem()
+    again = problem.evaluate(front[["side_length_m"]].to_numpy())
+    assert again.feasible.all()
+    np.testing.assert_allclose(again.F, front[["rms_2d_mm", "n_panels"]].to_numpy(), rtol=1e-12)
+
+
+def test_nlp_run_converges_and_finds_the_side_length_limit(tmp_path):
+    """The ε-constraint NLP: every subproblem Solve_Succeeded; with the requirement on, the fewest panels
+    are at the largest side length meeting 3.75 mm in 2D (8.394 m, to 1e-5 m)."""
+    out = tmp_path / "nlp"
+    assert main(["run", str(CONFIG), "--out", str(out), "--quiet", "--set", "algorithm={name: nlp, n_levels: 5}"]) == 0
+    history = pd.read_csv(out / "history.csv")
+    assert (history["return_status"] == "Solve_Succeeded").all()
+    front = pd.read_csv(out / "pareto.csv")
+    assert front["side_length_m"].min() == pytest.approx(4.0) and front["side_length_m"].max() == pytest.approx(10.0)
+    out = tmp_path / "limit"
+    assert main(["run", str(CONFIG), "--out", str(out), "--quiet", "--set",
+                 "algorithm={name: nlp, n_levels: 2, primary_objective: n_panels}",
+                 "--set", "problem.constraints.meets_requirement=true"]) == 0
+    front = pd.read_csv(out / "pareto.csv")
+    best = front.loc[front["n_panels"].idxmin()]
+    assert best["side_length_m"] == pytest.approx(FASTReflectorProblem().largest_side_length("rms_2d_mm"), abs=1e-5)
+
+
+def test_analyze_writes_the_rms_table_and_figures(tmp_path, capsys):
+    """`optim analyze`: rms.csv (sl 4–10 m), Figs 7 and 9 with the requirement, Fig 6, and the limits."""
+    out = tmp_path / "fr"
+    assert main(["analyze", str(CONFIG), "--out", str(out), "--set", f"output.root={tmp_path / 'none'}"]) == 0
+    text = capsys.readouterr().out
+    assert "largest sl meeting it: 6.563 m (composite 5.838 m)" in text
+    assert "largest sl meeting 3.75 mm: 8.394 m (composite 7.722 m)" in text
+    table = pd.read_csv(out / "rms.csv")
+    assert list(table.columns) == ["side_length_m", *MEASURES]
+    assert table["side_length_m"].tolist() == pytest.approx(list(np.arange(4.0, 10.01, 0.25)))
+    for name in ("rms_1d.png", "rms_2d.png", "fitting_errors.png"):
+        assert (out / name).stat().st_size > 20_000
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["largest_side_length_meeting_requirement_m"]["rms_2d_mm"] == pytest.approx(8.394, abs=1e-3)
+    assert summary["forward_kinematics_failures"] == 0
+    discrete = pd.read_csv(out / "rms_discrete.csv")
+    assert np.any(np.diff(discrete["profile_panels"]) == 0)  # a discrete count is piecewise constant in sl
+
+
+def test_bad_geometry_is_a_one_line_config_error(capsys):
+    """A side-length bound that leaves r = sl − M ≤ 0, or design variables without the side length."""
+    message = cli_error(capsys, ["evaluate", str(CONFIG), "--set", "problem.variables.side_length_m=[0.4, 10]"])
+    assert message == (f"--set problem.variables.side_length_m=[0.4, 10] (on {CONFIG}): problem.variables."
+                       "side_length_m: lower bound 0.4 m, expected more than the edge margin M = 0.5 m "
+                       "(r = sl − M must stay positive, eq 29)")
+    message = cli_error(capsys, ["evaluate", str(CONFIG), "--set",
+                                 "problem.parameters.design_variables=[edge_margin_m]"])
+    assert message == (f"--set problem.parameters.design_variables=[edge_margin_m] (on {CONFIG}): "
+                       "problem.parameters.design_variables: got ['edge_margin_m'], expected a list containing "
+                       "'side_length_m'")
+    message = cli_error(capsys, ["evaluate", str(CONFIG), "--set", "problem.parameters.link_length_ratio=0.2",
+                                 "--set", "problem.parameters.base_radius_ratio=1.5"])
+    assert message.endswith("problem.parameters.link_length_ratio: got 0.2, expected more than |R/r − 1| = 0.5: "
+                            "the links cannot reach the level platform")
