@@ -1,0 +1,2 @@
+# corpus: the top level is a plain string
+just some text

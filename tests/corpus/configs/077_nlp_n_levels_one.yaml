@@ -1,0 +1,43 @@
+# corpus: one epsilon level
+problem:
+  name: qtt
+  parameters:
+    r_P_mm: 1555.0
+    payload_mass_kg: 4000.0
+    gravity_m_s2: 9.8
+    elevation_deg:
+    - 5.0
+    - 88.0
+    workspace:
+      sampling: corners
+      include_centre: true
+    condition_number_limit: 1000.0
+  objectives:
+  - max_leg_force_kN
+  - max_condition_number_frobenius
+  constraints:
+    r_B2_le_r_P: false
+    alpha_6_le_alpha_5: false
+  reference_design:
+    r_B1_mm: 2709.15
+    r_B2_mm: 2885.22
+    h_B_mm: 1280.37
+    h_PB_mm: 2038.96
+    alpha_1_deg: 5.0
+    alpha_2_deg: 37.4
+    alpha_3_deg: 59.1
+    alpha_4_deg: 39.0
+    alpha_5_deg: 58.6
+    alpha_6_deg: 63.6
+algorithm:
+  name: nlp
+  primary_objective: max_leg_force_kN
+  n_levels: 1
+  multistart: 4
+  seed: 1
+  tol: 1.0e-08
+  max_iter: 200
+  feasibility_margin: 1.0e-07
+  options: {}
+output:
+  root: results

@@ -1,0 +1,650 @@
+# Malformed inputs and the one-line error each must give (exit code 2, nothing on stdout, one stderr line
+# "error: <error>", no traceback). Read by tests/test_corpus.py.
+#
+# key      a file (or a run directory) under tests/corpus/
+# command  the optim command line; {file} is the absolute path of that file, {root} the repository root
+#          (the command runs with the repository root as working directory)
+# error    the message after "error: "; {file} and {root} as above, {registered} the registered problems as
+#          the message lists them ('qtt', 'qtt_section', … from optim.registry.PROBLEMS)
+# xfail    present when the actual message is bad: `error` is then what it should say and xfail why it is bad
+#          (the test is a strict xfail: it fails once the message is fixed, so that the mark is removed)
+
+configs/001_unclosed_flow_list.yaml:
+  command: evaluate {file}
+  error: '{file}: malformed YAML: line 13, column 5: expected '','' or '']'', but got ''<scalar>'''
+
+configs/002_bad_indentation.yaml:
+  command: evaluate {file}
+  error: '{file}: malformed YAML: line 60, column 2: expected <block end>, but found ''<block mapping start>'''
+
+configs/003_tab_indentation.yaml:
+  command: evaluate {file}
+  error: '{file}: malformed YAML: line 60, column 1: found character ''\t'' that cannot start any token'
+
+configs/004_unterminated_quote.yaml:
+  command: evaluate {file}
+  error: '{file}: malformed YAML: line 70, column 1: found unexpected end of stream while scanning a quoted scalar that starts at line 68, column 9'
+  xfail: names only the end of the file, not where the unclosed quote starts (PyYAML's context is dropped)
+
+configs/005_mapping_value_in_scalar.yaml:
+  command: evaluate {file}
+  error: '{file}: malformed YAML: line 59, column 14: mapping values are not allowed here'
+
+configs/006_undefined_alias.yaml:
+  command: evaluate {file}
+  error: '{file}: malformed YAML: line 60, column 13: found undefined alias ''population'''
+
+configs/007_two_documents.yaml:
+  command: evaluate {file}
+  error: '{file}: malformed YAML: line 58, column 1: expected a single document in the stream, but found another document'
+  xfail: 'PyYAML''s context is dropped: the message reads ''but found another document'' with no expectation'
+
+configs/008_duplicate_key.yaml:
+  command: evaluate {file}
+  error: '{file}: malformed YAML: line 61, column 3: duplicate key ''pop_size'' (first given at line 60)'
+  xfail: a key given twice is silently accepted (the last value wins), exit 0
+
+configs/009_empty_file.yaml:
+  command: evaluate {file}
+  error: '{file}: problem: missing required key (and 1 more error)'
+
+configs/010_top_level_list.yaml:
+  command: evaluate {file}
+  error: '{file}: top level is a list, expected a mapping with ''problem'' and ''algorithm'''
+
+configs/011_top_level_scalar.yaml:
+  command: evaluate {file}
+  error: '{file}: top level is a str, expected a mapping with ''problem'' and ''algorithm'''
+
+configs/012_not_utf8.yaml:
+  command: evaluate {file}
+  error: '{file}: not a text file, expected YAML'
+
+configs/013_pop_size_string.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.pop_size: got ''100'', expected a valid integer'
+
+configs/014_pop_size_float.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.pop_size: got 100.5, expected a valid integer'
+
+configs/015_objectives_string.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.objectives: got ''max_leg_force_kN'', expected a valid list'
+
+configs/016_bound_string.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.variables.r_B1_mm.1: got ''3000'', expected a valid number'
+
+configs/017_output_root_number.yaml:
+  command: evaluate {file}
+  error: '{file}: output.root: got 5, expected a valid string'
+
+configs/018_algorithm_not_mapping.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm: got ''nsga2'', expected a mapping of keys'
+
+configs/019_workspace_range_scalar.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.workspace.x_mm: got 300.0, expected a list [lower, upper]'
+
+configs/020_reference_design_string.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.reference_design.h_B_mm: got ''abc'', expected a valid number'
+
+configs/021_constraint_switch_integer.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.constraints.leg_length_min: got 1, expected true or false'
+  xfail: an integer is silently read as a boolean (constraint switches are not strict), exit 0
+
+configs/022_unknown_top_level_key.yaml:
+  command: evaluate {file}
+  error: '{file}: outputs: unknown key; did you mean ''output''?'
+
+configs/023_misspelt_parameters.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.paramters: unknown key; did you mean ''parameters''?'
+
+configs/024_misspelt_workspace_key.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.workspace.x_mn: unknown key; did you mean ''x_mm''?'
+
+configs/025_misspelt_crossover_key.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.crossover.etaa: unknown key; did you mean ''eta''?'
+
+configs/026_misspelt_termination_key.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.termination.n_gens: unknown key; did you mean ''n_gen''?'
+
+configs/027_section_misspelt_material_key.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.material.youngs_modulus_gpa: unknown key; did you mean ''youngs_modulus_GPa''?'
+
+configs/028_section_misspelt_buckling_key.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.buckling.safty_factor: unknown key; did you mean ''safety_factor''?'
+
+configs/029_gbt_misspelt_configuration_key.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.configurations.0.pose: missing required key (and 1 more error)'
+
+configs/030_hybrid_misspelt_polish_key.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.polish.tool: unknown key; did you mean ''tol''?'
+
+configs/031_nlp_with_nsga2_key.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.pop_size: unknown key (expected one of: feasibility_margin, max_iter, multistart, n_levels, name, options, primary_objective, seed, tol)'
+
+configs/032_bounds_inverted.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.variables.h_PB_mm: got [3000.0, 1000.0], expected [lower, upper] with lower < upper'
+
+configs/033_bounds_equal.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.variables.alpha_1_deg: got [5.0, 5.0], expected [lower, upper] with lower < upper'
+
+configs/034_workspace_range_inverted.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.workspace.y_mm: got [300.0, -300.0], expected [lower, upper] with lower ≤ upper'
+
+configs/035_workspace_range_empty.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.workspace.z_mm: got [], expected a list [lower, upper] (and 1 more error)'
+
+configs/036_elevation_inverted.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.elevation_deg: got [88.0, 5.0], expected [lower, upper] with lower ≤ upper, within [-90, 180] and spanning < 180°'
+
+configs/037_leg_length_ratio_equal.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.leg_length_ratio: got [1.0, 1.0], expected [lower, upper] with 0 < lower < 1 < upper'
+
+configs/038_section_elevation_inverted.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.elevation_deg: got [88.0, 5.0], expected [lower, upper] with lower ≤ upper, within [-90, 180] and spanning < 180°'
+  xfail: 'qtt_section does not validate elevation_deg: ValueError traceback from problems.platform.elevation_peaks'
+
+configs/039_section_elevation_too_wide.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.elevation_deg: got [0.0, 180.0], expected [lower, upper] with lower ≤ upper, within [-90, 180] and spanning < 180°'
+  xfail: 'qtt_section does not validate elevation_deg: ValueError traceback from problems.platform.elevation_peaks'
+
+configs/040_payload_nan.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.payload_mass_kg: got nan, expected a finite number (not NaN or inf)'
+
+configs/041_bound_inf.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.variables.r_B1_mm.1: got inf, expected a finite number (not NaN or inf)'
+
+configs/042_workspace_minus_inf.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.workspace.x_mm.0: got -inf, expected a finite number (not NaN or inf)'
+
+configs/043_gbt_point_nan.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.feed_arm_points.0.1: got nan, expected a finite number (not NaN or inf)'
+
+configs/044_section_design_nan.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.geometry.design.h_B_mm: got nan, expected a finite number (not NaN or inf)'
+  xfail: the key path contains the union tag 'modified', which is not a key of the config
+
+configs/045_gravity_inf.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.gravity_m_s2: got inf, expected a finite number (not NaN or inf)'
+
+configs/046_negative_payload.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.payload_mass_kg: got -4000.0, expected a number greater than 0'
+
+configs/047_section_negative_density.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.material.density_kg_m3: got -7850.0, expected a number greater than 0'
+
+configs/048_zero_gravity.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.gravity_m_s2: got 0.0, expected a number greater than 0'
+
+configs/049_pop_size_true.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.pop_size: got true, expected a valid integer'
+
+configs/050_payload_false.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.payload_mass_kg: got false, expected a valid number'
+
+configs/051_bound_true.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.variables.r_B1_mm.0: got true, expected a valid number'
+
+configs/052_section_elevation_nodes_true.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.elevation_nodes: got true, expected a valid integer'
+
+configs/053_section_zero_length_leg.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.geometry: a leg has zero length at the zero pose'
+
+configs/054_section_zero_length_upper_leg.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.geometry: a leg has zero length at the zero pose'
+
+configs/055_traditional_zero_radius.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.geometry.base_radius_mm: got 0.0, expected a number greater than 0'
+  xfail: the key path contains the union tag 'traditional', which is not a key of the config
+
+configs/056_qtt_zero_platform_radius.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.r_P_mm: got 0.0, expected a number greater than 0'
+
+configs/057_gbt_coincident_points.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.platform_points: actuator 1 has zero length at configuration ''home''; expected each platform point apart from its feed-arm point'
+  xfail: numpy LinAlgError ('SVD did not converge') traceback from GBTPositionerProblem.sensitivity
+
+configs/058_module_does_not_import.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.name: got ''no_such_package.platforms:Stewart'', module ''no_such_package.platforms'' does not import (ModuleNotFoundError: No module named ''no_such_package'')'
+
+configs/059_not_a_problem_class.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.name: got ''optim.cli:main'', expected ''main'' in module ''optim.cli'' to be a subclass of optim.problem.Problem'
+
+configs/060_class_missing.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.name: got ''problems.qtt:NoSuchProblem'', module ''problems.qtt'' has no ''NoSuchProblem'''
+
+configs/061_relative_module.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.name: got ''.qtt:QTTDimensionalProblem'', expected ''package.module:Class'' with an absolute module path'
+
+configs/062_unknown_problem.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.name: got ''stewart_platform'', expected a registered problem ({registered}) or a ''module:Class'' path'
+
+configs/063_misspelt_problem.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.name: got ''qtt_sectoin'', expected a registered problem ({registered}) or a ''module:Class'' path; did you mean ''qtt_section''?'
+
+configs/064_unknown_objective.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.objectives: got ''max_leg_force'', expected one of ''max_leg_force_kN'', ''max_condition_number'', ''max_condition_number_frobenius'', ''rms_position_error_um'', ''rms_rotation_error_arcsec'', ''worst_position_error_um'' or ''worst_rotation_error_arcsec''; did you mean ''max_leg_force_kN''?'
+
+configs/065_section_unknown_objective.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.objectives: got ''stiffness'', expected one of ''mean_stiffness_kN_per_mm'', ''min_stiffness_kN_per_mm'' or ''mass_kg'''
+
+configs/066_unknown_constraint.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.constraints.leg_lenght_max: unknown constraint of problem ''qtt''; did you mean ''leg_length_max''? (constraints: leg_length_min, leg_length_max, conditioning, r_B1_le_r_B2, h_B_le_h_PB, alpha_4_le_alpha_3, r_B2_le_r_P, alpha_6_le_alpha_5)'
+
+configs/067_gbt_objective_wrong_unit.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.objectives: got ''max_sigma_translation_in'', expected one of ''max_sigma_translation_mil'', ''max_sigma_rotation_arcsec'', ''max_worst_translation_mil'', ''max_worst_rotation_arcsec'', ''pointing_rms_arcsec'' or ''pointing_worst_arcsec''; did you mean ''max_sigma_translation_mil''?'
+
+configs/068_objective_listed_twice.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.objectives: got [''max_leg_force_kN'', ''max_leg_force_kN''], expected each objective once; ''max_leg_force_kN'' is listed twice'
+
+configs/069_unknown_variable_bounds.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.variables.r_B3_mm: unknown variable of problem ''qtt''; did you mean ''r_B2_mm''? (variables: r_B1_mm, r_B2_mm, h_B_mm, h_PB_mm, alpha_1_deg, alpha_2_deg, alpha_3_deg, alpha_4_deg, alpha_5_deg, alpha_6_deg)'
+
+configs/070_nsga2_pop_size_too_small.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.pop_size: got 2, expected a number greater than or equal to 4'
+
+configs/071_nsga2_both_terminations.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.termination: expected exactly one of ''n_gen'' or ''n_eval'''
+
+configs/072_nsga2_crossover_prob_above_one.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.crossover.prob: got 1.5, expected a number less than or equal to 1'
+
+configs/073_nsga2_mutation_eta_zero.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.mutation.eta: got 0.0, expected a number greater than 0'
+
+configs/074_nsga2_n_gen_zero.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.termination.n_gen: got 0, expected a number greater than or equal to 1'
+
+configs/075_algorithm_name_uppercase.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.name: got ''NSGA2'', expected one of ''nsga2'', ''nlp'' or ''hybrid''; did you mean ''nsga2''?'
+  xfail: no 'did you mean' for a name that differs only in case
+
+configs/076_algorithm_name_unknown.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.name: got ''cmaes'', expected one of ''nsga2'', ''nlp'' or ''hybrid'''
+
+configs/077_nlp_n_levels_one.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.n_levels: got 1, expected a number greater than or equal to 2'
+
+configs/078_nlp_negative_multistart.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.multistart: got -1, expected a number greater than or equal to 0'
+
+configs/079_nlp_tol_zero.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.tol: got 0.0, expected a number greater than 0'
+
+configs/080_nlp_unknown_primary_objective.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.primary_objective: got ''max_leg_force'', expected one of the active objectives ''max_leg_force_kN'' or ''max_condition_number_frobenius''; did you mean ''max_leg_force_kN''?'
+
+configs/081_nlp_non_smooth_objective.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.objectives: got ''max_condition_number'', which is not differentiable and the ''nlp'' solver needs smooth objectives; expected its smooth form ''max_condition_number_frobenius'''
+
+configs/082_nlp_unknown_ipopt_option.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.options.max_iterations: got 100, IPOPT refuses it (No such IPOPT option: max_iterations)'
+
+configs/083_nlp_ipopt_option_out_of_range.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.options.tol: got -1.0, IPOPT refuses it (not a valid setting for tol; expected 0 < tol <= +inf)'
+  xfail: IPOPT's reason (valid range) goes to the silenced C stdout; the message only says 'Invalid options were detected by Ipopt.'
+
+configs/084_nlp_ipopt_option_type_mismatch.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.options.max_iter: got ''many'', IPOPT refuses it (type mismatch)'
+
+configs/085_nlp_ipopt_option_null.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.options.max_iter: got null, expected a boolean, a number or a string (an IPOPT option value)'
+  xfail: the key path ends in the union member '.bool' and the expectation names only one of the four allowed types
+
+configs/086_hybrid_non_smooth_objective.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.objectives: got ''worst_position_error_um'', which is not differentiable and the ''hybrid'' solver needs smooth objectives; expected its smooth form ''rms_position_error_um'''
+
+configs/087_hybrid_unknown_polish_option.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.polish.options.linear_solvr: got ''mumps'', IPOPT refuses it (No such IPOPT option: linear_solvr)'
+
+configs/088_hybrid_polish_max_iter_zero.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.polish.max_iter: got 0, expected a number greater than or equal to 1'
+
+configs/089_hybrid_primary_objective.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.primary_objective: unknown key (expected one of: checkpoint_every, crossover, eliminate_duplicates, mutation, n_offsprings, name, polish, pop_size, seed, termination)'
+
+configs/090_gbt_five_feed_arm_points.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.feed_arm_points: got 5 points, expected a list of 6 points [x, y, z]'
+  xfail: says 'expected a list' of a value that is a list; the expected count (6) is not stated
+
+configs/091_gbt_seven_platform_points.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.platform_points: got 7 points, expected a list of 6 points [x, y, z]'
+  xfail: says 'expected a list' of a value that is a list; the expected count (6) is not stated
+
+configs/092_gbt_point_two_coordinates.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.platform_points.2: got [-30.15, 55.703], expected a list of 3 numbers'
+
+configs/093_gbt_correlation_groups_overlap.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.correlation_groups: got [{''actuators'': [1, 2, 3]}, {''actuators'': [3, 4]}], actuator 3 is out of 1…6 or in two groups; expected disjoint groups of actuators 1…6'
+
+configs/094_gbt_correlation_actuator_seven.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.correlation_groups: got [{''actuators'': [4, 5, 7]}], actuator 7 is out of 1…6 or in two groups; expected disjoint groups of actuators 1…6'
+
+configs/095_gbt_correlation_single_actuator.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.correlation_groups.0.actuators: got [1], expected a list of at least 2 actuators'
+  xfail: says 'expected a list' of a value that is a list; the minimum length (2) is not stated
+
+configs/096_gbt_gamma_one.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.correlation_groups.0.gamma: got 1.0, expected a number less than 1'
+
+configs/097_gbt_length_unit_unknown.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.length_unit: got ''inch'', expected ''in'', ''mm'' or ''m'''
+
+configs/098_gbt_no_configurations.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.configurations: got [], expected a list of at least 1 configuration'
+  xfail: says 'expected a list' of a value that is a list; the minimum length (1) is not stated
+
+configs/099_gbt_duplicate_configuration_names.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.configurations: got [{''name'': ''home'', ''pose'': [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}..., expected distinct configuration names, got [''home'', ''home'']'
+
+configs/100_gbt_design_variables.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.variables.x_in: unknown variable; problem ''gbt'' has no design variables'
+  xfail: 'ends with an empty list ''(variables: )'''
+
+configs/101_qtt_correlation_groups_overlap.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.actuator_correlation_groups: got [{''actuators'': [1, 2]}, {''actuators'': [2, 3]}], actuator 2 is out of 1…6 or in two groups; expected disjoint groups of actuators 1…6'
+
+configs/102_qtt_rotation_axes_empty.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.accuracy_rotation_axes: got [], expected a list of at least 1 of ''x'', ''y'' or ''z'''
+  xfail: says 'expected a list' of a value that is a list; the minimum length (1) is not stated
+
+configs/103_section_geometry_type_misspelt.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.geometry.type: got ''modifed'', expected one of ''modified'' or ''traditional''; did you mean ''modified''?'
+  xfail: 'the discriminator is ''type'', not ''name'': the message says ''got null, expected one of '' with no choices'
+
+configs/104_section_geometry_type_missing.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.geometry.type: missing required key (expected one of ''modified'' or ''traditional'')'
+  xfail: 'the discriminator is ''type'', not ''name'': the message ends ''(expected one of )'' with no choices'
+
+configs/105_section_design_from_missing_file.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.geometry.design_from: no such file'
+
+configs/106_section_design_from_bad_fragment.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.geometry.design_from: got ''tests/corpus/csv/021_design_from_target.csv#line=2'', expected ''path/to/pareto.csv#row=N'''
+
+configs/107_section_design_from_row_out_of_range.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.geometry.design_from: row 5 is out of range; tests/corpus/csv/021_design_from_target.csv has 1 data row'
+
+configs/108_section_design_from_nan_cell.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.geometry.design_from (tests/corpus/csv/021_design_from_target.csv), row 0: alpha_3_deg: got ''NaN'', expected a finite number'
+
+configs/109_huge_payload.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.payload_mass_kg: got 1e+308, the leg forces overflow to inf; expected a smaller mass'
+  xfail: FloatingPointError traceback ('non-finite objective … enable the problem's validity constraint') from Problem.evaluate
+
+configs/110_section_wall_ratio_above_half.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.wall_ratio: got 0.6, expected a number less than or equal to 0.5'
+
+configs/111_key_with_line_break.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.workspace.''x\nmm'': unknown key; did you mean ''x_mm''?'
+  xfail: the key is printed raw, so its line break splits the message over two lines
+
+configs/112_gbt_huge_actuator_sigma.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.actuator_sigma: got 1e+300, the pose errors overflow to inf; expected a smaller number'
+  xfail: 'FloatingPointError traceback (''non-finite objective … enable the problem''s validity constraint''): gbt has no constraints'
+
+configs/113_section_huge_youngs_modulus.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.material.youngs_modulus_GPa: got 1e+300, the stiffness overflows to inf; expected a smaller number'
+  xfail: FloatingPointError traceback ('non-finite objective … enable the problem's validity constraint') from Problem.evaluate
+
+configs/114_exponent_without_decimal_point.yaml:
+  command: evaluate {file}
+  error: '{file}: algorithm.tol: got ''1e-9'', expected a number (YAML reads 1e-9 as text; write 1.0e-9)'
+  xfail: '''got ''1e-9'', expected a valid number'' does not say why a number is not one (PyYAML needs ''1.0e-9'')'
+
+csv/001_empty.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}: empty file, expected a header and at least one data row'
+
+csv/002_header_only.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}: no data rows, only a header'
+
+csv/003_blank_lines_only.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}: empty file, expected a header and at least one data row'
+  xfail: a file of blank lines is reported as 'no data rows, only a header' although it has no header
+
+csv/004_short_row.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}: row 1 has 9 fields, the header has 10; expected every row as long as the header'
+
+csv/005_long_row.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}: row 0 has 11 fields, the header has 10; expected every row as long as the header'
+
+csv/006_non_numeric_cell.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}, row 0: h_B_mm: got ''abc'', expected a number'
+
+csv/007_missing_columns.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}: missing columns alpha_5_deg, alpha_6_deg (the problem''s variables)'
+
+csv/008_missing_one_column.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}: missing column alpha_6_deg (the problem''s variables)'
+
+csv/009_nan_cell.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}, row 0: h_PB_mm: got ''nan'', expected a finite number'
+
+csv/010_inf_cell.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}, row 0: alpha_2_deg: got ''-inf'', expected a finite number'
+
+csv/011_empty_cell.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}, row 0: r_B2_mm: got '''', expected a number'
+
+csv/012_value_out_of_bounds.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}, row 0: h_PB_mm: got 500, expected a value within its bounds [1000, 3000] mm'
+
+csv/013_not_utf8.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}: not a text CSV file (not UTF-8)'
+
+csv/014_duplicate_column.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}: column h_B_mm appears twice in the header; expected each column once'
+  xfail: the message spans three lines (the repr of a pandas Series)
+
+csv/015_bom_header.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}, row 0: h_B_mm: got ''nan'', expected a finite number'
+  xfail: 'a UTF-8 byte-order mark (as Excel writes) is kept in the first column name: ''missing column r_B1_mm'' although the header shows it'
+
+csv/016_semicolon_separated.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}: missing columns r_B1_mm, r_B2_mm, h_B_mm, h_PB_mm, alpha_1_deg, alpha_2_deg, alpha_3_deg, alpha_4_deg, alpha_5_deg, alpha_6_deg (the problem''s variables)'
+
+csv/017_unterminated_quote.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}: row 0 has 5 fields, the header has 10; expected every row as long as the header'
+
+csv/018_row_out_of_range.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file} --row 3
+  error: '--from-csv {file}: --row 3 is out of range; the file has 2 data rows (0 … 1)'
+
+csv/019_no_header.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}: missing columns r_B1_mm, r_B2_mm, h_B_mm, h_PB_mm, alpha_1_deg, alpha_2_deg, alpha_3_deg, alpha_4_deg, alpha_5_deg, alpha_6_deg (the problem''s variables)'
+
+csv/020_section_nan_diameter.csv:
+  command: evaluate {root}/configs/qtt_section.yaml --from-csv {file}
+  error: '--from-csv {file}, row 0: d2_mm: got ''nan'', expected a finite number'
+
+csv/021_design_from_target.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}, row 0: alpha_3_deg: got ''NaN'', expected a finite number'
+
+csv/030_front_f1_f2.csv:
+  command: compare {file} {file} --minimize f1 f2
+  error: 'compare: two fronts are both labelled ''030_front_f1_f2''; give distinct paths'
+
+csv/031_front_f1_f3.csv:
+  command: compare {root}/tests/corpus/csv/030_front_f1_f2.csv {file} --minimize f1 f2 f3
+  error: '{file}: objectives [''f1'', ''f3''] differ from {root}/tests/corpus/csv/030_front_f1_f2.csv''s [''f1'', ''f2'']; expected the same objectives in every front'
+
+csv/032_front_no_known_objectives.csv:
+  command: compare {file}
+  error: '{file}: no objective columns known; give their senses with --minimize/--maximize NAME (columns: f1, f2)'
+
+csv/033_front_nan_objective.csv:
+  command: compare {file} --minimize f1 f2
+  error: '{file}, row 1: f2: got ''nan'', expected a finite number'
+
+csv/034_front_text_objective.csv:
+  command: compare {file} --minimize f1 f2
+  error: '{file}, row 1: f1: got ''two'', expected a number'
+
+csv/035_front_header_only.csv:
+  command: compare {file} --minimize f1 f2
+  error: '{file}: no data rows, only a header'
+
+csv/036_front_empty.csv:
+  command: compare {file} --minimize f1 f2
+  error: '{file}: empty file, expected a header and at least one data row'
+
+csv/037_front_ragged.csv:
+  command: compare {file} --minimize f1 f2
+  error: '{file}: row 1 has 1 field, the header has 2; expected every row as long as the header'
+
+csv/038_front_misspelt_minimize.csv:
+  command: compare {file} --minimize f1 f_2
+  error: '--minimize f_2: no column ''f_2'' in {file}; did you mean ''f2''? (columns: f1, f2)'
+  xfail: 'a --minimize name that is not a column is silently ignored: the front is compared on f1 alone, exit 0'
+
+csv/039_front_sense_conflict.csv:
+  command: compare {file} --minimize f1 f2 --maximize f2
+  error: '--minimize f2 and --maximize f2: give each objective one sense'
+  xfail: an objective given to both --minimize and --maximize is silently maximised, exit 0
+
+csv/040_front_unknown_baseline.csv:
+  command: compare {file} --minimize f1 f2 --baseline nosuch
+  error: '--baseline nosuch: no such front or group; expected one of 040_front_unknown_baseline'
+  xfail: the whole comparison table is printed on stdout before the error (the baseline is checked last)
+
+csv/041_front_reference_wrong_length.csv:
+  command: compare {file} --minimize f1 f2 --reference 3,3,3
+  error: '--reference 3,3,3: got 3 values, expected 2 (f1, f2)'
+
+csv/042_front_infinite_objective.csv:
+  command: compare {file} --minimize f1 f2
+  error: '{file}, row 0: f2: got ''inf'', expected a finite number'
+
+runs/001_interrupted_run:
+  command: compare {file}
+  error: '{file}: run is interrupted; its front may be partial (use --allow-partial to compare it)'
+
+runs/002_killed_run:
+  command: compare {file}
+  error: '{file}: run is incomplete (no run.json: the run was killed or is still running); its front may be partial (use --allow-partial to compare it)'
+
+runs/003_unreadable_run_json:
+  command: compare {file}
+  error: '{file}: run.json is not valid JSON; its front may be partial (use --allow-partial to compare it)'
+  xfail: 'garbled: ''run is unreadable run.json'''
+
+runs/004_failed_run:
+  command: compare {file}
+  error: '{file}: run is failed; its front may be partial (use --allow-partial to compare it)'

@@ -1,0 +1,1 @@
+# the resolved config would be here
