@@ -395,7 +395,8 @@ USAGE_ERROR_CASES = [
     ),
     pytest.param(
         ["evalute", "configs/qtt.yaml"],
-        "optim: argument COMMAND: invalid choice: 'evalute' (choose from 'run', 'evaluate', 'analyze', 'compare', 'sweep', 'plot', 'bench', 'list') "
+        "optim: argument COMMAND: invalid choice: 'evalute' (choose from 'run', 'evaluate', 'analyze', 'compare', "
+        "'sweep', 'plot', 'bench', 'list') "
         "(see optim --help)",
         id="unknown-command",
     ),

@@ -35,7 +35,8 @@ QTT_YAML = REPO / "configs" / "qtt.yaml"
 #: marks a key to be removed by :func:`edited`
 DELETE = object()
 
-ALGORITHM_KEYS = "checkpoint_every, crossover, eliminate_duplicates, mutation, n_offsprings, name, pop_size, seed, termination"
+ALGORITHM_KEYS = ("checkpoint_every, crossover, eliminate_duplicates, mutation, n_offsprings, name, pop_size, seed, "
+                  "termination")
 WORKSPACE_KEYS = "include_centre, points_per_axis, rot_x_deg, rot_y_deg, rot_z_deg, sampling, x_mm, y_mm, z_mm"
 QTT_VARIABLES = ("r_B1_mm, r_B2_mm, h_B_mm, h_PB_mm, alpha_1_deg, alpha_2_deg, alpha_3_deg, alpha_4_deg, "
                  "alpha_5_deg, alpha_6_deg")
