@@ -3,9 +3,11 @@
 # cable stays in tension over the whole feed cap, trading the largest tension against the smallest.
 #   python -m optim run configs/fast_cable.yaml
 #   python -m optim analyze configs/fast_cable.yaml --out results/fast_cable/paper   # the paper's layout
+#   python -m optim run configs/fast_cable.yaml --set 'algorithm={name: nlp, n_levels: 10, multistart: 2}'
+#       (IPOPT on the same model; give it extra starts: from the paper's layout alone it may stop infeasible)
 # The lead registers the short name `fast_cable`; until then the class path works.
 problem:
-  name: problems.fast_cable:FASTCableProblem
+  name: fast_cable
   parameters:
     n_cables: 6                         # the paper's IRPM6-3R3T (§2.3, §3.1); 7, 8 … add redundant cables
     cabin_mass_kg: 30000.0              # §3.1
@@ -14,6 +16,7 @@ problem:
     external_wrench: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]   # [N, N·m], world frame, about P (e.g. wind)
     tension_limits_kN: [10.0, 500.0]    # [t_min, t_max]; the paper gives none (taut cable / cable rating)
     orientation: level                  # level (§3.3's simulation) | pointing (§1: axis at the centre) | optimised
+                                        # (an IPOPT solve per pose and design: for analyze/evaluate, slow in run)
     tilt_limit_deg: 15.0                # optimised mode only: tilt of the cabin axis from the vertical
     tension_distribution: closed_form   # m > 6 only; improved_closed_form (Pott 2014) for nsga2 only
     layout_rotation_deg: 0.0            # first upper anchor at 180° (A1), as in §3.1
@@ -61,8 +64,8 @@ problem:
 
 algorithm:
   name: nsga2
-  pop_size: 60
-  termination: {n_gen: 80}
+  pop_size: 100
+  termination: {n_gen: 150}
   seed: 1
 
 output:

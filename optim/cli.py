@@ -437,11 +437,14 @@ def compare_platforms(loaded, problem, design, other_path: str, out: Path) -> No
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    from optim.compare import compare, format_table, load_fronts, regressions
+    from optim.compare import compare, format_table, hypervolume_of, load_fronts, regressions
     from optim.results import atomic_write_text
 
     if args.fail_if_worse is not None and args.baseline is None:
         raise InputError("--fail-if-worse: needs --baseline LABEL")
+    both = sorted(set(args.minimize) & set(args.maximize))
+    if both:
+        raise InputError(f"--minimize/--maximize: '{both[0]}' is given both to minimise and to maximise")
     senses = {**{n: "min" for n in args.minimize}, **{n: "max" for n in args.maximize}}
     fronts = load_fronts(args.fronts, senses, args.allow_partial, args.group_by)
     reference = None
@@ -454,6 +457,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
             raise InputError(f"--reference {args.reference}: got {reference.size} values, expected "
                              f"{len(fronts[0].objectives)} ({', '.join(fronts[0].objectives)})")
     result = compare(fronts, reference)
+    if args.baseline is not None:
+        hypervolume_of(result, args.baseline)  # an unknown baseline is bad input, before any output
     if args.csv:
         import pandas as pd
 

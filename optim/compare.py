@@ -93,7 +93,7 @@ def _run_status(run_dir: Path) -> str:
     try:
         status = json.loads(run_json.read_text(encoding="utf-8")).get("status", "unknown")
     except (OSError, json.JSONDecodeError):
-        return "unreadable run.json"
+        return "of unknown state (its run.json is unreadable)"
     return "ok" if status == "completed" else status
 
 
@@ -155,6 +155,11 @@ def load_fronts(paths: list[Path], senses: dict[str, str], allow_partial: bool =
             front = load_front(path, "", senses, allow_partial)
             front.group = front.label
             fronts.append(front)
+    columns = {o for f in fronts for o in f.objectives}
+    for name in senses:
+        if name not in columns:
+            raise InputError(f"--minimize/--maximize {name}: no such objective column in the fronts "
+                             f"(objectives: {', '.join(sorted(columns))})")
     labels = [f.label for f in fronts]
     for label in labels:
         if labels.count(label) > 1:

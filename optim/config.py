@@ -59,6 +59,8 @@ class StrictModel(BaseModel):
 Float = Annotated[float, Strict()]
 #: an integer that must be given as one
 Int = Annotated[int, Strict()]
+#: true or false, not 1 or "yes"
+Bool = Annotated[bool, Strict()]
 
 
 def _check_bounds(value: tuple[float, float]) -> tuple[float, float]:
@@ -88,7 +90,7 @@ class ProblemSection(StrictModel):
     parameters: dict[str, Any] = Field(default_factory=dict)
     variables: dict[str, Bounds] = Field(default_factory=dict)
     objectives: list[str] | None = None
-    constraints: dict[str, bool] = Field(default_factory=dict)
+    constraints: dict[str, Bool] = Field(default_factory=dict)
     reference_design: dict[str, Float] | None = None
 
     @field_validator("objectives")
@@ -141,7 +143,7 @@ class NSGA2Options(StrictModel):
     seed: Int = Field(default=1, ge=0)
     crossover: SBXCrossover = Field(default_factory=SBXCrossover)
     mutation: PolynomialMutation = Field(default_factory=PolynomialMutation)
-    eliminate_duplicates: bool = True
+    eliminate_duplicates: Bool = True
     checkpoint_every: Int = Field(default=10, ge=0, description="generations between checkpoints; 0 = none")
 
 
@@ -241,7 +243,7 @@ def apply_overrides(raw: dict[str, Any], overrides: list[str], path: Path | str 
         if not all(parts):
             raise ConfigError(f"--set {item}: '{key}' is not a key path like algorithm.pop_size")
         try:
-            value = yaml.safe_load(text) if text.strip() else None
+            value = read_yaml(text) if text.strip() else None
         except yaml.YAMLError as exc:
             raise ConfigError(f"--set {item}: value '{text}' is not valid YAML ({_yaml_problem(exc)})") from None
         node: Any = result
@@ -276,7 +278,7 @@ def load_config(path: str | Path, overrides: list[str] | None = None) -> LoadedC
     if path.is_dir():
         raise ConfigError(f"{path}: is a directory, expected a YAML config file")
     try:
-        raw = yaml.safe_load(path.read_text(encoding="utf-8"))
+        raw = read_yaml(path.read_text(encoding="utf-8"))
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: malformed YAML: {_yaml_problem(exc)}") from None
     except UnicodeDecodeError:
@@ -302,9 +304,47 @@ def load_config(path: str | Path, overrides: list[str] | None = None) -> LoadedC
     return loaded
 
 
+class ConfigLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, with YAML 1.2 floats (``1e-9``, not only ``1.0e-9``) and no duplicate keys."""
+
+
+ConfigLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*)?\.?[0-9]*[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
+
+
+def _mapping_without_duplicates(loader: ConfigLoader, node: yaml.MappingNode, deep: bool = False):
+    seen: dict[Any, Any] = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=True)
+        if key in seen:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"key '{key}' appears twice in one mapping (the second would win silently)",
+                key_node.start_mark)
+        seen[key] = True
+    return loader.construct_mapping(node, deep=deep)
+
+
+ConfigLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping_without_duplicates)
+
+
+def read_yaml(text: str) -> Any:
+    """Parse config YAML (see :class:`ConfigLoader`)."""
+    return yaml.load(text, Loader=ConfigLoader)  # noqa: S506 - ConfigLoader is a SafeLoader
+
+
 def _yaml_problem(exc: yaml.YAMLError) -> str:
     mark = getattr(exc, "problem_mark", None)
     problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+    context, context_mark = getattr(exc, "context", None), getattr(exc, "context_mark", None)
+    # PyYAML's context matters where the problem alone says nothing useful: the end of the file
+    # reached inside an unclosed construct (say where it opened), or a "but found …" with no "expected"
+    if context and context_mark is not None and str(problem).startswith("found unexpected end of stream"):
+        problem = f"{problem} {context} that starts at line {context_mark.line + 1}, column {context_mark.column + 1}"
+    elif context and context.startswith("expected") and str(problem).startswith("but "):
+        problem = f"{context}, {problem}"
     if mark is not None:
         return f"line {mark.line + 1}, column {mark.column + 1}: {problem}"
     return str(problem)
@@ -326,8 +366,19 @@ def describe_validation_error(
     errors = exc.errors(include_url=False)
     first = errors[0]
     loc = tuple(first["loc"])
+    union = [e for e in errors if tuple(e["loc"][:-1]) == loc[:-1] and str(e["loc"][-1]) in SCALAR_LABELS]
+    if len(union) > 1 and str(loc[-1]) in SCALAR_LABELS:
+        # a value of a scalar union (e.g. an IPOPT option) matched none of its types: one message
+        parent = _strip_union_tags(model, loc[:-1])
+        keypath = ".".join(_key_text(p) for p in (*prefix, *parent))
+        labels = list(dict.fromkeys(SCALAR_LABELS[str(e["loc"][-1])] for e in union))
+        kinds = ", ".join(labels[:-1]) + " or " + labels[-1]
+        rest = len(errors) - len(union)
+        more = f" (and {rest} more error{'s' if rest > 1 else ''})" if rest else ""
+        return f"{source_of(keypath, path, overrides or [])}: {keypath}: got {_short(first.get('input'))}, " \
+               f"expected {kinds}{more}"
     loc_in_model = _strip_union_tags(model, loc)
-    keypath = ".".join(str(p) for p in (*prefix, *loc_in_model)) or "(top level)"
+    keypath = ".".join(_key_text(p) for p in (*prefix, *loc_in_model)) or "(top level)"
     kind = first["type"]
     if kind == "extra_forbidden":
         _, parent = _walk(model, loc[:-1])
@@ -344,7 +395,15 @@ def describe_validation_error(
         _, reached = _walk(model, loc)
         lengths = {len(typing.get_args(t)) for t in reached if typing.get_origin(t) is tuple}
         count = lengths.pop() if len(lengths) == 1 else None
-        shape = "a list [lower, upper]" if count == 2 else f"a list of {count} numbers" if count else "a list"
+        ctx = first.get("ctx", {})
+        if count == 2:
+            shape = "a list [lower, upper]"
+        elif count:
+            shape = f"a list of {count} numbers"
+        elif kind == "too_short":
+            shape = f"a list of at least {ctx.get('min_length')} item{'s' if ctx.get('min_length') != 1 else ''}"
+        else:
+            shape = f"a list of at most {ctx.get('max_length')} item{'s' if ctx.get('max_length') != 1 else ''}"
         what = f"got {_short(given)}, expected {shape}"
     elif kind == "missing":
         what = "missing required key"
@@ -355,7 +414,9 @@ def describe_validation_error(
         if kind == "union_tag_not_found":
             what = f"missing required key (expected {expected_choice(tags)})"
         else:
-            given = first.get("input", {}).get("name") if isinstance(first.get("input"), dict) else ctx.get("tag")
+            discriminator = str(ctx.get("discriminator", "name")).strip("'")
+            given = (first["input"].get(discriminator) if isinstance(first.get("input"), dict)
+                     else ctx.get("tag"))
             tag = str(given)
             what = f"got {_short(given)}, expected {expected_choice(tags)}{did_you_mean(tag, tags)}"
     elif kind == "value_error" and isinstance(first.get("input"), dict):
@@ -408,6 +469,16 @@ def _union_tags(model: type[BaseModel], loc: tuple[Any, ...]) -> list[str]:
     for step in loc:
         candidates = _descend(candidates, step)
     return [t for t in (_tag_of(m) for m in _models_in_list(candidates)) if t]
+
+
+#: pydantic's labels of the members of a scalar union, in the user's words
+SCALAR_LABELS = {"bool": "true/false", "int": "an integer", "float": "a number", "str": "a string"}
+
+
+def _key_text(part: Any) -> str:
+    """A key as it should appear in a one-line message (a key with a line break is quoted)."""
+    text = str(part)
+    return text if text.isprintable() else repr(text)
 
 
 def _expected(msg: str) -> str:
@@ -470,12 +541,19 @@ def _walk(model: type[BaseModel], loc: tuple[Any, ...]) -> tuple[tuple[Any, ...]
     return tuple(out), candidates
 
 
+#: field names used as discriminators of tagged unions in the config models
+DISCRIMINATORS = ("name", "type")
+
+
 def _tag_of(model: type[BaseModel]) -> str | None:
-    name_field = model.model_fields.get("name")
-    if name_field is None:
-        return None
-    args = typing.get_args(name_field.annotation)
-    return args[0] if typing.get_origin(name_field.annotation) is Literal and args else None
+    for key in DISCRIMINATORS:
+        tag_field = model.model_fields.get(key)
+        if tag_field is None:
+            continue
+        args = typing.get_args(tag_field.annotation)
+        if typing.get_origin(tag_field.annotation) is Literal and args:
+            return args[0]
+    return None
 
 
 def _descend(candidates: list[Any], step: Any) -> list[Any]:

@@ -154,9 +154,10 @@ class Problem(ABC):
         variables = dict(by_name)
         for name, (lower, upper) in (bounds or {}).items():
             if name not in by_name:
+                listing = f"(variables: {', '.join(by_name)})" if by_name else "(the problem has no design variables)"
                 raise ConfigError(
                     f"{source}: problem.variables.{name}: unknown variable of problem '{self.name}'"
-                    f"{did_you_mean(name, by_name)} (variables: {', '.join(by_name)})"
+                    f"{did_you_mean(name, by_name)} {listing}"
                 )
             variables[name] = replace(by_name[name], lower=float(lower), upper=float(upper))
         self.variables: tuple[Variable, ...] = tuple(variables.values())
@@ -276,12 +277,12 @@ class Problem(ABC):
         G = np.where(np.isfinite(G), G, INVALID_DESIGN_VIOLATION)
         undefined = ~np.all(np.isfinite(F), axis=1)
         if np.any(undefined & np.all(G <= 0.0, axis=1)):
-            # An objective the model cannot compute must come with a violated constraint that
-            # says why; anything else is a model bug, not an infeasible design.
-            rows = np.flatnonzero(undefined & np.all(G <= 0.0, axis=1))
-            raise FloatingPointError(
-                f"{self.name}: non-finite objective for designs {rows[:5].tolist()} that satisfy every "
-                "active constraint; enable the problem's validity constraint"
+            # An objective the model cannot compute must come with a violated constraint that says
+            # why. Without one, the fixed parameters have taken the model out of its range (an
+            # overflow): that is bad input, named as such, never a NaN handed to a solver or a CSV.
+            raise InputError(
+                f"{self.source}: problem.parameters: the model of '{self.name}' overflows (non-finite objectives "
+                "for designs that satisfy every constraint); expected parameters of a physical size"
             )
         return Evaluation(F=F, G=G)
 

@@ -18,6 +18,7 @@ PROBLEMS: dict[str, str] = {
     "qtt_section": "problems.qtt_section:QTTSectionProblem",
     "gbt": "problems.gbt:GBTPositionerProblem",
     "fast_reflector": "problems.fast_reflector:FASTReflectorProblem",
+    "fast_cable": "problems.fast_cable:FASTCableProblem",
 }
 
 

@@ -31,7 +31,7 @@ import pandas as pd
 import yaml
 from pydantic import Field, ValidationError, model_validator
 
-from optim.config import Int, StrictModel, describe_validation_error
+from optim.config import Int, StrictModel, describe_validation_error, read_yaml
 from optim.errors import ConfigError, InputError
 from optim.results import RUN_JSON, atomic_write_text
 
@@ -91,7 +91,7 @@ def load_sweep(path: Path) -> SweepConfig:
     if not path.is_file():
         raise ConfigError(f"{path}: no such sweep file")
     try:
-        raw = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+        raw = read_yaml(path.read_text(encoding="utf-8")) or {}
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: malformed YAML: {str(exc).splitlines()[0]}") from None
     try:

@@ -28,16 +28,20 @@ def read_csv_table(path: Path, label: str) -> pd.DataFrame:
     if not path.is_file():
         raise InputError(f"{label}: no such file")
     try:
-        with path.open(newline="", encoding="utf-8") as handle:
+        with path.open(newline="", encoding="utf-8-sig") as handle:  # -sig: the BOM spreadsheets write
             rows = list(csv.reader(handle))
     except UnicodeDecodeError:
         raise InputError(f"{label}: not a text CSV file (not UTF-8)") from None
     except csv.Error as exc:
         raise InputError(f"{label}: not a readable CSV ({exc})") from None
-    rows = [r for r in rows if r]
+    rows = [r for r in rows if any(cell.strip() for cell in r)]
     if not rows:
         raise InputError(f"{label}: empty file, expected a header and at least one data row")
     header = rows[0]
+    repeated = [c for c in dict.fromkeys(header) if header.count(c) > 1]
+    if repeated:
+        raise InputError(f"{label}: column '{repeated[0]}' appears {header.count(repeated[0])} times in the header; "
+                         "expected each column once")
     if len(rows) == 1:
         raise InputError(f"{label}: no data rows, only a header")
     for number, row in enumerate(rows[1:]):

@@ -53,12 +53,23 @@ Reading of the paper (each choice is in :meth:`FASTCableProblem.modelling_choice
 
 Findings for the paper's layout (tests/test_fast_cable.py)
 ----------------------------------------------------------
-At the cap centre cables 4–6 carry 149.3 kN each (their vertical components sum to the 294.3 kN
-weight) and cables 1–3 carry exactly zero: the weight has no moment about the vertical, the radial cables
-4–6 none either, so the twisted cables 1–3 must balance a zero torsion on their own. Level (§3.3):
-cables 1–3 stay within ±6.2 kN and change sign along every ring Za > 0 (slack on half of it), cables
-4–6 carry 50–274 kN and go slack near Za = 60°, so Fig 5's statements (1–3 small, 4–6 large, growing with
-Za) hold while the layout keeps no cable taut over the cap. Pointing (§1): cables 1–3 reach −361 kN.
+At the cap centre cables 4–6 carry 149.31 kN each (their vertical components sum to the 294.3 kN
+weight) and cables 1–3 exactly zero: the weight has no moment about the vertical, the radial cables 4–6
+none either, so the twisted cables 1–3 must balance a zero torsion on their own.
+
+- level (§3.3): cables 1–3 stay within ±6.2 kN and change sign along every ring Za > 0 (negative on about
+  half of it, worst −5.2 kN); cables 4–6 carry up to 274 kN, stay positive to Za = 55° and go slack
+  (−3.5 kN) at Za = 60° where the feed is on the far side of the cap from their anchor. Fig 5's statements
+  (1–3 small, 4–6 large, both growing with Za) hold, yet no cable group is taut over the cap.
+- pointing (§1): cables 1–3 down to −361 kN, cables 4–6 up to 534 kN at Za = 60°.
+- optimised tilt (≤ 15°): the best tilt (≤ 2.2°) brings cables 1–3 to zero at every pose, never above.
+
+Counter-twisted layouts (the two groups twisted in opposite senses, ≈ ±85°) keep every cable taut over the
+whole cap: NSGA-II (configs/fast_cable.yaml, level, t ∈ [10, 500] kN) finds largest tensions from 108 kN
+and smallest tensions up to 52 kN; eight cables (configs/fast_cable_8.yaml) 85 kN and 62 kN. The ε-constraint
+NLP on the same 145 poses reaches 103.8 kN and 53.5 kN at the two ends of the front; started from the
+paper's layout alone IPOPT may stop at Infeasible_Problem_Detected (the way to a counter-twisted layout
+crosses singular structure matrices), so give it ``multistart`` points.
 
 Layout rule for m cables
 ------------------------
@@ -92,6 +103,8 @@ from optim.problem import Constraint, Objective, Problem, Variable
 KN = 1e-3  # kN per N
 #: a tension below −this [kN] counts as negative (a cable that would have to push); zero is rounding
 NEGATIVE_TOLERANCE_KN = 1e-6
+#: relative residual ‖S t + w‖/‖w‖ above which a force distribution is not an equilibrium
+EQUILIBRIUM_TOLERANCE = 1e-9
 DEG = math.pi / 180.0
 
 #: FAST: 500 m aperture → the rim radius; the reflector sphere radius (for the rim height in the docs)
@@ -238,7 +251,7 @@ def axis_rotation(nx, ny):
     """
     nz = ca.sqrt(1 - nx * nx - ny * ny)
     K = ca.vertcat(ca.horzcat(0, 0, nx), ca.horzcat(0, 0, ny), ca.horzcat(-nx, -ny, 0))
-    return ca.SX.eye(3) + K + (K @ K) / (1 + nz)
+    return ca.DM.eye(3) + K + (K @ K) / (1 + nz)
 
 
 def _cross(a, b):
@@ -314,29 +327,34 @@ def improved_closed_form(S: NDArray[np.float64], w: NDArray[np.float64], t_min: 
 
     ``S`` (K, 6, m), ``w`` (K, 6) → tensions (K, m) with ``S t + w = 0``. Start from the closed form about
     t_mid; while a free cable leaves [t_min, t_max] and fewer than m − 6 cables are fixed, fix the one
-    furthest out at its bound and redistribute the rest. The result may still leave the bounds: that pose
-    has no distribution this method finds, and is reported infeasible.
+    furthest out at its bound and redistribute the rest. Where the tensions still leave the bounds the pose
+    has no distribution this method finds: it is reported infeasible with the closed form's tensions
+    (fixing cables can leave a nearly singular set whose tensions say nothing).
     """
     K, _, m = S.shape
     mid = 0.5 * (t_min + t_max)
     free = np.ones((K, m), bool)
     fixed = np.zeros((K, m))
-    t = np.zeros((K, m))
+    closed = None
     for _ in range(m - 6 + 1):
         base = np.where(free, mid, fixed)
         S_free = S * free[:, None, :]
-        correction = np.einsum("kmi,ki->km", np.linalg.pinv(S_free), w + np.einsum("kim,km->ki", S, base))
-        t = base - correction
+        t = base - np.einsum("kmi,ki->km", np.linalg.pinv(S_free), w + np.einsum("kim,km->ki", S, base))
+        closed = t if closed is None else closed
         excess = np.where(free, np.maximum(t_min - t, t - t_max), -np.inf)
         worst = np.argmax(excess, axis=1)
-        out = excess[np.arange(K), worst] > 0
-        can_fix = out & (np.sum(~free, axis=1) < m - 6)
+        can_fix = (excess[np.arange(K), worst] > 0) & (np.sum(~free, axis=1) < m - 6)
         if not np.any(can_fix):
             break
         rows = np.flatnonzero(can_fix)
         cols = worst[rows]
         fixed[rows, cols] = np.where(t[rows, cols] < t_min, t_min, t_max)
         free[rows, cols] = False
+    # where no feasible distribution was found (out of bounds, or free cables left that no longer span the
+    # wrench space, so that pinv gave a least-squares answer off equilibrium), report the closed form's tensions
+    residual = np.linalg.norm(np.einsum("kim,km->ki", S, t) + w, axis=1)
+    failed = np.any((t < t_min) | (t > t_max), axis=1) | (residual > EQUILIBRIUM_TOLERANCE * np.linalg.norm(w, axis=1))
+    t[failed] = closed[failed]
     return t
 
 
@@ -449,8 +467,9 @@ def failure_regions(za_deg, az_deg, tensions_kN, t_min_kN: float, t_max_kN: floa
     rings = np.unique(az_deg[za_deg > 1e-12]) if np.any(za_deg > 1e-12) else np.array([0.0])
     regions = []
     for i in range(tensions_kN.shape[1]):
-        for kind, bad in (("slack (negative)", tensions_kN[:, i] < -NEGATIVE_TOLERANCE_KN), ("below t_min", tensions_kN[:, i] < t_min_kN),
-                          ("above t_max", tensions_kN[:, i] > t_max_kN)):
+        t = tensions_kN[:, i]
+        for kind, bad in (("slack (negative)", t < -NEGATIVE_TOLERANCE_KN), ("below t_min", t < t_min_kN),
+                          ("above t_max", t > t_max_kN)):
             if not np.any(bad):
                 continue
             za = za_deg[bad]
@@ -465,18 +484,32 @@ def failure_regions(za_deg, az_deg, tensions_kN, t_min_kN: float, t_max_kN: floa
 
 
 def describe_failures(mode: str, feasible: NDArray[np.bool_], regions: list[dict[str, object]]) -> str:
-    """One sentence per mode: where the layout keeps or loses its cables."""
+    """One line per mode: where the layout keeps or loses its cables.
+
+    Cables failing the same way (same bound, pose count, Za range) are named together, with the azimuth
+    ranges of the first of them (ranges run counter-clockwise and may pass through 0°).
+    """
     if not regions:
         return f"{mode}: every cable within its limits at all {len(feasible)} poses"
-    parts = []
+    groups: dict[tuple, list[dict[str, object]]] = {}
     for r in regions:
-        if r["kind"] == "below t_min" and any(q["cable"] == r["cable"] and q["kind"] != r["kind"]
-                                              and q["poses"] == r["poses"] for q in regions):
-            continue  # below t_min exactly where it is negative: said once
-        where = "; ".join(f"{a:g}–{b:g}°" for a, b in r["azimuth_ranges_deg"]) or "—"
-        centre = " incl. the centre" if r["at_centre"] else ""
-        parts.append(f"cable {r['cable']} {r['kind']} (worst {r['worst_kN']:.1f} kN) at Za "
-                     f"{r['zenith_deg'][0]:g}–{r['zenith_deg'][1]:g}°{centre}, Az {where}")
+        key = (r["kind"], r["poses"], tuple(r["zenith_deg"]), r["at_centre"])
+        groups.setdefault(key, []).append(r)
+    parts = []
+    for (kind, poses, (za_lo, za_hi), centre), members in groups.items():
+        first = members[0]
+        cables = ", ".join(str(m["cable"]) for m in members)
+        za = f"Za {za_lo:g}°" if za_lo == za_hi else f"Za {za_lo:g}–{za_hi:g}°"
+        ranges = first["azimuth_ranges_deg"]
+        if ranges == [[0.0, 360.0]]:
+            az = "every Az"
+        else:
+            az = "Az " + ", ".join(f"{lo:g}–{hi:g}°" if lo != hi else f"{lo:g}°" for lo, hi in ranges)
+            az += f" (cable {first['cable']})" if len(members) > 1 else ""
+        worst = min(m["worst_kN"] for m in members) if kind != "above t_max" else max(m["worst_kN"] for m in members)
+        parts.append(f"cable{'s' if len(members) > 1 else ''} {cables} {kind} at {poses} poses"
+                     f"{' each' if len(members) > 1 else ''} ({za}{', incl. the centre' if centre else ''}; "
+                     f"{az}; worst {worst:.1f} kN)")
     return f"{mode}: fails at {int((~feasible).sum())} of {len(feasible)} poses: " + "; ".join(parts)
 
 
@@ -716,6 +749,7 @@ class FASTCableProblem(Problem):
         za, _ = self.samples
         return {
             "frame": "origin at the feed-sphere centre (= reflector sphere centre); z up; heights from the centre",
+            "reflector_rim_height_m": -math.sqrt(max(FAST_REFLECTOR_RADIUS_M**2 - par.reflector_rim_radius_m**2, 0.0)),
             "feed_position": "X = -rho sin Za cos Az, Y = -rho sin Za sin Az, Z = -rho cos Za (paper §1)",
             "orientation": par.orientation,
             "orientation_modes": {"level": "R = I (§3.3)", "pointing": "R = Rz(Az) Ry(Za) Rz(-Az) (§1)",
@@ -809,10 +843,11 @@ class FASTCableProblem(Problem):
         atomic_write_text(summary_path, json.dumps(summary, indent=2) + "\n")
         here = summary["modes"][mode]
         return {
-            str(csv): (f"Za_deg, Az_deg, T1_kN … T{T.shape[1]}_kN, min_tension_kN, feasible … in the '{mode}' mode "
-                       f"({len(frame)} poses; tensions {here['min_tension_kN']:.1f} … {here['max_tension_kN']:.1f} kN)"),
+            str(csv): (f"Za_deg, Az_deg, T1_kN … T{T.shape[1]}_kN, min_tension_kN, feasible … in the '{mode}' "
+                       f"mode ({len(frame)} poses; tensions {here['min_tension_kN']:.1f} … "
+                       f"{here['max_tension_kN']:.1f} kN)"),
             str(fig5): "cable lengths and tensions against Az at Za = 20°, 40°, 60° (compare the paper's Fig 5)",
-            str(cap): "smallest tension over the cap in each mode; failing poses marked",
+            str(cap): f"tension margin over the cap in each mode ({', '.join(modes)}); red = failing",
             str(summary_path): "ranges and failing regions per orientation mode: " + " | ".join(descriptions.values()),
         }
 

@@ -106,8 +106,10 @@ class GBTParameters(StrictModel):
         ],
         min_length=1,
     )
-    actuator_sigma: Float = Field(default=0.00075, gt=0, description="r.m.s. actuator length error (length unit)")
-    max_actuator_error: Float = Field(default=0.00225, gt=0, description="bound on each actuator error (length unit)")
+    actuator_sigma: Float = Field(default=0.00075, gt=0, le=1.0,
+                                  description="r.m.s. actuator length error (length unit)")
+    max_actuator_error: Float = Field(default=0.00225, gt=0, le=10.0,
+                                      description="bound on each actuator error (length unit)")
     correlation_groups: CorrelationGroups = Field(
         default_factory=lambda: [CorrelationGroup(actuators=[1, 2, 3]), CorrelationGroup(actuators=[4, 5])])
     correlation_sweep_max: Float = Field(default=0.99, gt=0, lt=1)
@@ -187,6 +189,23 @@ class GBTPositionerProblem(Problem):
             Objective("pointing_rms_arcsec", "min", "arcsec", "r.m.s. main-beam pointing error"),
             Objective("pointing_worst_arcsec", "min", "arcsec", "worst-case main-beam pointing error"),
         )
+
+    def _validate_setup(self) -> None:
+        """Every configuration must have six actuators of non-zero length and a regular Jacobian."""
+        from optim.errors import ConfigError
+
+        scale = max(np.max(np.abs(g)) for g in self.geometry_si()[:2]) or 1.0
+        for configuration in self.parameters.configurations:
+            lengths, J = (np.array(v) for v in self.function(self.pose_si(configuration.pose), *self.geometry_si()))
+            short = np.flatnonzero(~(lengths.ravel() > 1e-9 * scale))
+            if short.size:
+                raise ConfigError(
+                    f"{self.source}: problem.parameters.platform_points: actuator {short[0] + 1} has zero length at "
+                    f"configuration '{configuration.name}'; expected each platform point apart from its feed-arm point")
+            if not np.all(np.isfinite(J)) or np.linalg.cond(J) > 1e12:
+                raise ConfigError(
+                    f"{self.source}: problem.parameters: the actuators cannot hold the platform at configuration "
+                    f"'{configuration.name}' (singular Jacobian); expected six independent actuator directions")
 
     # -- model -------------------------------------------------------------------------------
 

@@ -40,7 +40,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import AfterValidator, Field
 
-from optim.config import Float, Int, Range, StrictModel
+from optim.config import Bool, Float, Int, Range, StrictModel
 from optim.ops import NUMPY
 
 N_LEGS = 6
@@ -327,6 +327,17 @@ def max_abs_sinusoid(
     return np.maximum(top, bottom)
 
 
+def _check_elevation(value: tuple[float, float]) -> tuple[float, float]:
+    lo, hi = value
+    if not (-90.0 <= lo <= hi <= 180.0 and hi - lo < 180.0):
+        raise ValueError("expected [lower, upper] with lower ≤ upper, within [-90, 180] and spanning < 180°")
+    return value
+
+
+#: an elevation range in degrees (90° = zenith); under 180° wide, as the exact maximum needs
+ElevationRange = Annotated[tuple[Float, Float], AfterValidator(_check_elevation)]
+
+
 # ---------------------------------------------------------------------------------------------
 # workspace sampling
 
@@ -347,7 +358,7 @@ class PlatformWorkspace(StrictModel):
     rot_x_deg: Range = Field(default=(-5.0, 5.0), description="γ, about x (Euler angle 3)")
     sampling: Literal["corners", "grid"] = "corners"
     points_per_axis: Int = Field(default=3, ge=2, le=15)
-    include_centre: bool = True
+    include_centre: Bool = True
 
     def poses(self) -> NDArray[np.float64]:
         """(M, 6) poses ``[x, y, z, α, β, γ]`` in SI (m, rad), offsets from the zero pose."""

@@ -35,6 +35,7 @@ from optim.problem import Constraint, Objective, Problem, Variable
 from problems.platform import (
     ARCSEC_PER_RAD,
     CorrelationGroups,
+    ElevationRange,
     PlatformWorkspace,
     actuator_covariance,
     balancing_leg_forces,
@@ -86,13 +87,13 @@ class QTTParameters(StrictModel):
     """Fixed parameters of the QTT dimensional problem (``problem.parameters``)."""
 
     r_P_mm: Float = Field(default=1555.0, gt=0, description="mobile platform radius, fixed by the antenna (§5.1)")
-    payload_mass_kg: Float = Field(default=4000.0, gt=0, description="sub-reflector mass (Table 1)")
-    gravity_m_s2: Float = Field(default=9.8, gt=0, description="g as in eq (17)")
+    payload_mass_kg: Float = Field(default=4000.0, gt=0, le=1e7, description="sub-reflector mass (Table 1)")
+    gravity_m_s2: Float = Field(default=9.8, gt=0, le=100.0, description="g as in eq (17)")
     centre_of_mass_mm: tuple[Float, Float, Float] = Field(
         default=(0.0, 0.0, 0.0),
         description="payload centre of mass in the platform frame; the paper puts it at the centre",
     )
-    elevation_deg: tuple[Float, Float] = Field(default=(5.0, 88.0), description="elevation range, 90° = zenith")
+    elevation_deg: ElevationRange = Field(default=(5.0, 88.0), description="elevation range, 90° = zenith")
     workspace: PlatformWorkspace = Field(default_factory=PlatformWorkspace)
     characteristic_length_mm: Float | None = Field(
         default=None, gt=0, description="length homogenising the Jacobian; default r_P"
@@ -101,9 +102,9 @@ class QTTParameters(StrictModel):
         default=(2.0 / 3.0, 4.0 / 3.0), description="allowed leg length over its zero-pose length (§5.1.1)"
     )
     actuator_sigma_um: Float = Field(
-        default=10.0, gt=0, description="r.m.s. actuator length error, for the accuracy objectives (the paper "
+        default=10.0, gt=0, le=1e5, description="r.m.s. actuator length error, for the accuracy objectives (the paper "
                                         "gives none; 10 µm is typical of a ball-screw actuator)")
-    actuator_max_error_um: Float = Field(default=30.0, gt=0, description="bound on each actuator's error (3σ)")
+    actuator_max_error_um: Float = Field(default=30.0, gt=0, le=1e6, description="bound on each actuator's error (3σ)")
     actuator_correlation_groups: CorrelationGroups = Field(
         default_factory=list, description="groups of legs with correlated errors (Schwab eq 9); none by default")
     accuracy_rotation_axes: list[Literal["x", "y", "z"]] = Field(
@@ -113,14 +114,6 @@ class QTTParameters(StrictModel):
     condition_number_limit: Float = Field(
         default=1.0e3, gt=1, description="worst homogenised condition number above which a design is rejected"
     )
-
-    @field_validator("elevation_deg")
-    @classmethod
-    def _elevation_range(cls, value: tuple[float, float]) -> tuple[float, float]:
-        lo, hi = value
-        if not (-90.0 <= lo <= hi <= 180.0 and hi - lo < 180.0):
-            raise ValueError("expected [lower, upper] with lower ≤ upper, within [-90, 180] and spanning < 180°")
-        return value
 
     @field_validator("leg_length_ratio")
     @classmethod

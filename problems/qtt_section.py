@@ -35,11 +35,12 @@ from numpy.typing import NDArray
 from pydantic import Field
 
 from optim.batch import BatchFunction, default_threads, expand_pairs, reshape_pairs
-from optim.config import Float, Int, StrictModel
+from optim.config import Bool, Float, Int, StrictModel
 from optim.errors import ConfigError, InputError
 from optim.ops import CASADI, NUMPY
 from optim.problem import Constraint, Objective, Problem, Variable
 from problems.platform import (
+    ElevationRange,
     PlatformWorkspace,
     balancing_leg_forces,
     elevation_peaks,
@@ -88,15 +89,15 @@ Geometry = Annotated[Union[ModifiedGeometry, TraditionalGeometry], Field(discrim
 class Material(StrictModel):
     """Leg material; the paper gives none — structural steel by default."""
 
-    youngs_modulus_GPa: Float = Field(default=210.0, gt=0)
-    density_kg_m3: Float = Field(default=7850.0, gt=0)
-    allowable_stress_MPa: Float = Field(default=160.0, gt=0, description="[σ]: Q345 / S355 yield over ~2.2")
+    youngs_modulus_GPa: Float = Field(default=210.0, gt=0, le=1e4)
+    density_kg_m3: Float = Field(default=7850.0, gt=0, le=1e5)
+    allowable_stress_MPa: Float = Field(default=160.0, gt=0, le=1e5, description="[σ]: Q345 / S355 yield over ~2.2")
 
 
 class Buckling(StrictModel):
     """Euler buckling of the compressed legs: ``SF · f ≤ π² E I / (K_e L)²``."""
 
-    enabled: bool = True
+    enabled: Bool = True
     safety_factor: Float = Field(default=3.0, ge=1.0)
     effective_length_factor: Float = Field(default=1.0, gt=0, description="1 for joints at both ends")
 
@@ -105,10 +106,10 @@ class QTTSectionParameters(StrictModel):
     """Fixed parameters of the section problem (``problem.parameters``)."""
 
     geometry: Geometry = Field(default_factory=lambda: ModifiedGeometry(type="modified"))
-    payload_mass_kg: Float = Field(default=4000.0, gt=0)
-    gravity_m_s2: Float = Field(default=9.8, gt=0)
+    payload_mass_kg: Float = Field(default=4000.0, gt=0, le=1e7)
+    gravity_m_s2: Float = Field(default=9.8, gt=0, le=100.0)
     centre_of_mass_mm: tuple[Float, Float, Float] = (0.0, 0.0, 0.0)
-    elevation_deg: tuple[Float, Float] = (5.0, 88.0)
+    elevation_deg: ElevationRange = (5.0, 88.0)
     elevation_nodes: Int = Field(default=8, ge=1, le=64, description="Gauss–Legendre nodes for the elevation mean")
     workspace: PlatformWorkspace = Field(
         default_factory=lambda: PlatformWorkspace(sampling="grid", points_per_axis=3))

@@ -665,3 +665,14 @@ def test_load_config_missing_file_raises_config_error(tmp_path):
     """``load_config`` on a missing path raises ConfigError, not FileNotFoundError."""
     with pytest.raises(ConfigError, match=r"nope\.yaml: no such config file$"):
         load_config(tmp_path / "nope.yaml")
+
+
+def test_yaml_1_2_floats_and_duplicate_keys(tmp_path, capsys, qtt_raw):
+    """`1e-9` is a number (YAML 1.2; PyYAML alone reads it as text), and a key given twice is refused."""
+    loaded = load_config(QTT_YAML, ["algorithm.seed=1", "problem.parameters.condition_number_limit=1e3"])
+    assert loaded.problem.parameters.condition_number_limit == 1000.0
+    path = tmp_path / "twice.yaml"
+    path.write_text("problem: {name: qtt}\nalgorithm:\n  name: nsga2\n  name: nlp\n")
+    assert cli_error(capsys, ["evaluate", str(path)]) == (
+        f"{path}: malformed YAML: line 4, column 3: key 'name' appears twice in one mapping (the second would win "
+        "silently)")

@@ -238,7 +238,7 @@ def test_max_of_terms_broadcasts_per_design_terms():
 @pytest.mark.parametrize(("option", "reason"), [
     ("algorithm.options.bogus_opt=3", "got 3, IPOPT refuses it (No such IPOPT option: bogus_opt)"),
     ("algorithm.options.hessian_approximation=bogus",
-     "got 'bogus', IPOPT refuses it (Invalid options were detected by Ipopt.)"),
+     "got 'bogus', IPOPT refuses it ('bogus' is not a valid setting for hessian_approximation)"),
 ])
 def test_ipopt_options_are_checked_before_any_run(tmp_path, capsys, option, reason):
     """A pass-through IPOPT option IPOPT does not accept is bad input: one line, exit 2, no run directory."""

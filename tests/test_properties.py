@@ -12,9 +12,10 @@ cannot be evaluated (non-finite objective) is infeasible with a finite violation
 and on degenerate designs (all angles 90° or 5°, h_B = h_PB, zero-length legs), for every problem
 with design variables (qtt, qtt_section; gbt has none).
 
-Known bugs: a few corruptions crash today (:data:`KNOWN_CRASHES`) or, with a line break in a key,
-give a two-line message (:data:`KEY_WITH_LINE_BREAK`); each is pinned by a strict xfail entry of
-``tests/corpus/expected.yaml`` and is tolerated here only while that entry is xfail.
+Known bugs that crash would be listed in :data:`KNOWN_CRASHES`, each pinned by a strict xfail entry
+of ``tests/corpus/expected.yaml`` and tolerated here only while that entry is xfail; the crashes
+this suite first found (unvalidated elevation ranges, coincident GBT points, overflowing parameters)
+and the two-line message of a key with a line break are fixed, so the list is empty.
 """
 
 from __future__ import annotations
@@ -48,16 +49,7 @@ BASES = {name: yaml.safe_load((ROOT / "configs" / f"{name}.yaml").read_text(enco
 CORPUS_EXPECTED = yaml.safe_load((ROOT / "tests" / "corpus" / "expected.yaml").read_text(encoding="utf-8"))
 
 #: crashes found by this test that are bugs today: (exception type, message pattern, corpus entries pinning them)
-KNOWN_CRASHES: list[tuple[type[BaseException], str, tuple[str, ...]]] = [
-    (ValueError, r"^elevation interval \[.*\] must be non-empty and shorter than π$",
-     ("configs/038_section_elevation_inverted.yaml", "configs/039_section_elevation_too_wide.yaml")),
-    (np.linalg.LinAlgError, r"^SVD did not converge$", ("configs/057_gbt_coincident_points.yaml",)),
-    (FloatingPointError, r"non-finite objective for designs .* that satisfy every active constraint",
-     ("configs/109_huge_payload.yaml", "configs/112_gbt_huge_actuator_sigma.yaml",
-      "configs/113_section_huge_youngs_modulus.yaml")),
-]
-#: a key with a line break is printed raw, splitting the message over two lines
-KEY_WITH_LINE_BREAK = "configs/111_key_with_line_break.yaml"
+KNOWN_CRASHES: list[tuple[type[BaseException], str, tuple[str, ...]]] = []
 
 N_RANDOM_DESIGNS = 10_000
 
@@ -179,7 +171,7 @@ def has_key_with_line_break(node: Any) -> bool:
 
 def test_known_bugs_are_pinned_as_xfail_in_the_corpus():
     """Every bug tolerated by the property below is a strict xfail of the corpus: fixing it removes it here."""
-    for entry in [*(entry for _, _, entries in KNOWN_CRASHES for entry in entries), KEY_WITH_LINE_BREAK]:
+    for entry in [*(entry for _, _, entries in KNOWN_CRASHES for entry in entries)]:
         assert "xfail" in CORPUS_EXPECTED[entry], f"{entry} passes now: remove it from KNOWN_CRASHES"
 
 
@@ -211,9 +203,6 @@ def test_corrupted_config_exits_0_or_2_with_one_error_line(base, data):
     assert code in (EXIT_OK, EXIT_BAD_INPUT), (code, stderr)
     if code == EXIT_BAD_INPUT:
         lines = stderr.splitlines()
-        if len(lines) > 1 and has_key_with_line_break(doc):
-            event(f"known bug ({KEY_WITH_LINE_BREAK})")
-            return
         assert len(lines) == 1, stderr
         assert lines[0].startswith("error: "), stderr
         assert out.getvalue() == ""

@@ -63,15 +63,20 @@ def check_compatible(loaded: LoadedConfig) -> None:
 
 @contextlib.contextmanager
 def native_output_silenced():
-    """Send what compiled code writes to file descriptors 1 and 2 to /dev/null for a moment."""
+    """Hold back what IPOPT prints for a moment: CasADi routes it to Python's sys.stdout, compiled code
+    may write to file descriptors 1 and 2. Yields the text caught at the Python level."""
+    import io
+
     sys.stdout.flush()
     sys.stderr.flush()
     saved = [os.dup(1), os.dup(2)]
     devnull = os.open(os.devnull, os.O_WRONLY)
+    caught = io.StringIO()
     try:
         os.dup2(devnull, 1)
         os.dup2(devnull, 2)
-        yield
+        with contextlib.redirect_stdout(caught):
+            yield caught
     finally:
         os.dup2(saved[0], 1)
         os.dup2(saved[1], 2)
@@ -87,14 +92,19 @@ def check_ipopt_options(options: dict[str, object], where: str) -> None:
 
     x = ca.MX.sym("x")
     for name, value in options.items():
-        try:
-            with native_output_silenced():  # IPOPT prints its option help to the C stdout
+        with native_output_silenced() as printed:  # IPOPT explains a bad value in its own output
+            try:
                 ca.nlpsol("option_check", "ipopt", {"x": x, "f": x * x},
                           {f"ipopt.{name}": value, "ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False})
-        except RuntimeError as exc:
-            reason = str(exc).strip().splitlines()[-1]
-            reason = re.sub(r"^.*?\.cpp:\d+: ", "", reason)
-            raise ConfigError(f"{where}.{name}: got {value!r}, IPOPT refuses it ({reason})") from None
+                failure = None
+            except RuntimeError as exc:
+                failure = exc
+        if failure is not None:
+            reason = re.sub(r"^.*?\.cpp:\d+: ", "", str(failure).strip().splitlines()[-1])
+            explained = re.search(r'Setting: "([^"]*)" is not a valid setting for Option: (\w+)\.', printed.getvalue())
+            if explained:
+                reason = f"'{explained.group(1)}' is not a valid setting for {explained.group(2)}"
+            raise ConfigError(f"{where}.{name}: got {value!r}, IPOPT refuses it ({reason})")
 
 
 __all__ = ["Result", "check_compatible", "solve"]
