@@ -101,8 +101,16 @@ def qtt_elementwise(problem, X: np.ndarray) -> np.ndarray:
 # -------------------------------------------------------------------------------------------------
 
 
+def _points(problem) -> int:
+    """Operating points per design: workspace poses of the platform problems, 1 otherwise."""
+    from problems.qtt import QTTDimensionalProblem
+    from problems.qtt_section import QTTSectionProblem
+
+    return len(problem.poses) if isinstance(problem, (QTTDimensionalProblem, QTTSectionProblem)) else 1
+
+
 def _pairs(problem, n_designs: int) -> int:
-    return n_designs * len(getattr(problem, "poses", [None]))
+    return n_designs * _points(problem)
 
 
 def bench_problem(name: str, problem, n_designs: int = 100, loop_designs: int = 3) -> list[str]:
@@ -111,15 +119,22 @@ def bench_problem(name: str, problem, n_designs: int = 100, loop_designs: int = 
     X = random_designs(problem, n_designs)
     batch = median_time(lambda: problem.evaluate(X))
     pairs = _pairs(problem, n_designs)
-    lines.append(f"{name:<14} batch path                  {pairs / batch:>12,.0f} design-poses/s "
-                 f"({batch / pairs * 1e6:.2f} µs each, {len(getattr(problem, 'poses', [0]))} poses)")
+    unit = "design-poses/s" if _points(problem) > 1 else "designs/s"
+    lines.append(f"{name:<14} batch path                  {pairs / batch:>12,.0f} {unit} "
+                 f"({batch / pairs * 1e6:.2f} µs each, {_points(problem)} points per design)")
     small = X[:loop_designs]
-    if name.startswith("qtt") and hasattr(problem, "design_vector_si"):
+    from problems.qtt import QTTDimensionalProblem
+
+    if isinstance(problem, QTTDimensionalProblem):
         loop = median_time(lambda: qtt_elementwise(problem, small), repeats=2) / _pairs(problem, loop_designs)
         label = "numpy loop (per design, pose)"
-    else:
+    elif _inputs(problem, small) is not None:
         loop = median_time(lambda: _function_loop(problem, small), repeats=2) / _pairs(problem, loop_designs)
         label = "CasADi call per design, pose"
+    else:
+        small = X[:20]
+        loop = median_time(lambda: _function_loop(problem, small), repeats=2) / len(small)
+        label = "Problem.evaluate per design"
     lines.append(f"{name:<14} batch vs {label:<30} {loop / (batch / pairs):>8.1f}×")
     reference = _compiled_reference(problem, X)
     if reference is not None:
@@ -131,12 +146,14 @@ def bench_problem(name: str, problem, n_designs: int = 100, loop_designs: int = 
 def _inputs(problem, X: np.ndarray):
     """The point function's batched inputs for designs X over the problem's poses (problems with a BatchFunction)."""
     from optim.batch import expand_pairs
+    from problems.qtt import QTTDimensionalProblem
+    from problems.qtt_section import QTTSectionProblem
 
-    if hasattr(problem, "design_vector_si"):  # qtt
+    if isinstance(problem, QTTDimensionalProblem):
         pair_x, pair_pose = expand_pairs(problem.design_vector_si(
             {n: X[:, j] for j, n in enumerate(problem.variable_names)}), problem.poses)
         return [pair_x, pair_pose, problem.parameter_vector]
-    if hasattr(problem, "diameters_m"):  # qtt_section
+    if isinstance(problem, QTTSectionProblem):
         pair_d, pair_pose = expand_pairs(problem.diameters_m(
             {n: X[:, j] for j, n in enumerate(problem.variable_names)}), problem.poses)
         return [pair_d, pair_pose]
@@ -154,11 +171,11 @@ def _compiled_reference(problem, X: np.ndarray) -> float | None:
 def _function_loop(problem, X: np.ndarray) -> None:
     """The model function called once per (design, pose) with single inputs."""
     inputs = _inputs(problem, X)
-    function = problem.point_function
     if inputs is None:
         for row in X:
             problem.evaluate(row[None, :])
         return
+    function = problem.point_function
     rows = len(inputs[0])
     for r in range(rows):
         function(*[a[r] if np.ndim(a) == 2 else a for a in inputs])
@@ -196,11 +213,9 @@ def bench_scaling() -> list[str]:
     for label, workspace in samplings:
         p = QTTDimensionalProblem({"workspace": workspace})
         X = random_designs(p, 100)
-        p.evaluate(X[:2])
-        tracemalloc.start()
-        start = time.perf_counter()
+        seconds = median_time(lambda p=p, X=X: p.evaluate(X), repeats=3)
+        tracemalloc.start()  # separately: tracing slows the evaluation down
         p.evaluate(X)
-        seconds = time.perf_counter() - start
         _, peak = tracemalloc.get_traced_memory()
         tracemalloc.stop()
         lines.append(f"scaling        pop  100 × {len(p.poses):>4} poses ({label:<8}) "
