@@ -42,7 +42,7 @@ from pydantic import (
     model_validator,
 )
 
-from optim.errors import ConfigError, did_you_mean, one_of
+from optim.errors import ConfigError, did_you_mean, key_text, one_of
 
 
 class StrictModel(BaseModel):
@@ -370,7 +370,7 @@ def describe_validation_error(
     if len(union) > 1 and str(loc[-1]) in SCALAR_LABELS:
         # a value of a scalar union (e.g. an IPOPT option) matched none of its types: one message
         parent = _strip_union_tags(model, loc[:-1])
-        keypath = ".".join(_key_text(p) for p in (*prefix, *parent))
+        keypath = ".".join(key_text(p) for p in (*prefix, *parent))
         labels = list(dict.fromkeys(SCALAR_LABELS[str(e["loc"][-1])] for e in union))
         kinds = ", ".join(labels[:-1]) + " or " + labels[-1]
         rest = len(errors) - len(union)
@@ -378,7 +378,7 @@ def describe_validation_error(
         return f"{source_of(keypath, path, overrides or [])}: {keypath}: got {_short(first.get('input'))}, " \
                f"expected {kinds}{more}"
     loc_in_model = _strip_union_tags(model, loc)
-    keypath = ".".join(_key_text(p) for p in (*prefix, *loc_in_model)) or "(top level)"
+    keypath = ".".join(key_text(p) for p in (*prefix, *loc_in_model)) or "(top level)"
     kind = first["type"]
     if kind == "extra_forbidden":
         _, parent = _walk(model, loc[:-1])
@@ -473,12 +473,6 @@ def _union_tags(model: type[BaseModel], loc: tuple[Any, ...]) -> list[str]:
 
 #: pydantic's labels of the members of a scalar union, in the user's words
 SCALAR_LABELS = {"bool": "true/false", "int": "an integer", "float": "a number", "str": "a string"}
-
-
-def _key_text(part: Any) -> str:
-    """A key as it should appear in a one-line message (a key with a line break is quoted)."""
-    text = str(part)
-    return text if text.isprintable() else repr(text)
 
 
 def _expected(msg: str) -> str:

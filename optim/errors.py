@@ -45,6 +45,13 @@ def finite_number(value: object, where: str, unit: str = "") -> float:
     return number
 
 
+def key_text(part: object) -> str:
+    """A user-given key or name as it may appear in a one-line message: quoted if it holds a line
+    break or another unprintable character (which would split or garble the line)."""
+    text = str(part)
+    return text if text.isprintable() else repr(text)
+
+
 def did_you_mean(word: str, choices: Iterable[str]) -> str:
     """Return ``"; did you mean 'x'?"`` for the closest choice, or ``""`` if none is close."""
     choices = list(choices)

@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from pydantic import BaseModel, ValidationError
 
 from optim.config import StrictModel, describe_validation_error
-from optim.errors import ConfigError, InputError, did_you_mean, finite_number, one_of
+from optim.errors import ConfigError, InputError, did_you_mean, finite_number, key_text, one_of
 
 #: Constraint value given to a design whose model could not be evaluated at all (degenerate
 #: geometry: coincident joints, a singular matrix). Finite, so solvers rank such designs as badly
@@ -156,7 +156,7 @@ class Problem(ABC):
             if name not in by_name:
                 listing = f"(variables: {', '.join(by_name)})" if by_name else "(the problem has no design variables)"
                 raise ConfigError(
-                    f"{source}: problem.variables.{name}: unknown variable of problem '{self.name}'"
+                    f"{source}: problem.variables.{key_text(name)}: unknown variable of problem '{self.name}'"
                     f"{did_you_mean(name, by_name)} {listing}"
                 )
             variables[name] = replace(by_name[name], lower=float(lower), upper=float(upper))
@@ -167,7 +167,7 @@ class Problem(ABC):
         for name in chosen:
             if name not in all_objectives:
                 raise ConfigError(
-                    f"{source}: problem.objectives: got '{name}', expected one of {one_of(all_objectives)}"
+                    f"{source}: problem.objectives: got {key_text(name)!r}, expected one of {one_of(all_objectives)}"
                     f"{did_you_mean(name, all_objectives)}"
                 )
         self.objectives: tuple[Objective, ...] = tuple(all_objectives[n] for n in chosen)
@@ -177,7 +177,7 @@ class Problem(ABC):
         for name in switches:
             if name not in all_constraints:
                 raise ConfigError(
-                    f"{source}: problem.constraints.{name}: unknown constraint of problem '{self.name}'"
+                    f"{source}: problem.constraints.{key_text(name)}: unknown constraint of problem '{self.name}'"
                     f"{did_you_mean(name, all_constraints)} (constraints: {', '.join(all_constraints)})"
                 )
         self.constraints: tuple[Constraint, ...] = tuple(
@@ -302,7 +302,7 @@ class Problem(ABC):
         unknown = [k for k in design if k not in names]
         if unknown:
             raise InputError(
-                f"{where}: unknown variable '{unknown[0]}'{did_you_mean(unknown[0], names)} "
+                f"{where}: unknown variable {key_text(unknown[0])!r}{did_you_mean(unknown[0], names)} "
                 f"(variables: {', '.join(names)})"
             )
         missing = [n for n in names if n not in design]

@@ -176,7 +176,10 @@ def test_known_bugs_are_pinned_as_xfail_in_the_corpus():
 
 
 @pytest.mark.parametrize("base", list(BASES))
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+# derandomize: the same 150 corruptions on every run, so that CI is reproducible (a new seed is a
+# new search, done deliberately by changing max_examples or running with --hypothesis-seed)
+@settings(max_examples=150, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(data=st.data())
 def test_corrupted_config_exits_0_or_2_with_one_error_line(base, data):
     """``optim evaluate CORRUPTED.yaml`` exits 0, or 2 with one ``error:`` line; nothing else escapes."""
