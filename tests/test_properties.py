@@ -10,7 +10,7 @@ DESIGN.md §1 and ``optim.problem.Evaluation``: constraints are finite and a des
 cannot be evaluated (non-finite objective) is infeasible with a finite violation. Checked on
 10 000 designs drawn uniformly within the bounds (one batch call), on every corner of the bounds box
 and on degenerate designs (all angles 90° or 5°, h_B = h_PB, zero-length legs), for every problem
-with design variables (qtt, qtt_section; gbt has none).
+with design variables (qtt, qtt_section, fast_reflector, fast_cable; gbt has none).
 
 Known bugs that crash would be listed in :data:`KNOWN_CRASHES`, each pinned by a strict xfail entry
 of ``tests/corpus/expected.yaml`` and tolerated here only while that entry is xfail; the crashes
@@ -40,6 +40,8 @@ from optim.cli import main
 from optim.config import load_config
 from optim.errors import EXIT_BAD_INPUT, EXIT_OK
 from optim.problem import Evaluation
+from problems.fast_cable import FASTCableProblem
+from problems.fast_reflector import FASTReflectorProblem
 from problems.qtt import TABLE_3_DESIGN, QTTDimensionalProblem
 from problems.qtt_section import PAPER_DIAMETERS, QTTSectionProblem
 
@@ -227,6 +229,8 @@ PROBLEM_SETUPS = {
     "qtt": ("configs/qtt.yaml", [every_objective(QTTDimensionalProblem)]),
     "qtt_section": ("configs/qtt_section.yaml",
                     [every_objective(QTTSectionProblem), "problem.parameters.workspace.sampling=corners"]),
+    "fast_reflector": ("configs/fast_reflector.yaml", [every_objective(FASTReflectorProblem)]),
+    "fast_cable": ("configs/fast_cable.yaml", [every_objective(FASTCableProblem)]),
 }
 
 
@@ -259,7 +263,9 @@ def test_random_designs_within_bounds_have_finite_constraints(problem, record_pr
     record_property(f"{problem.name}_random_designs", N_RANDOM_DESIGNS)
     record_property(f"{problem.name}_random_infeasible", infeasible)
     print(f"{problem.name}: {N_RANDOM_DESIGNS} random designs, {infeasible} infeasible")
-    assert 0 < infeasible < N_RANDOM_DESIGNS  # the box holds both kinds: the constraints are doing something
+    assert infeasible < N_RANDOM_DESIGNS  # some design within the bounds works
+    if problem.name != "fast_reflector":  # its stroke limit binds only beyond its side-length bounds
+        assert infeasible > 0  # the box holds both kinds: the constraints are doing something
 
 
 def test_every_corner_of_the_bounds_has_finite_constraints(problem, record_property):
