@@ -316,6 +316,9 @@ SECTION_DEGENERATE = {
 
 def test_degenerate_designs_have_finite_constraints_and_are_infeasible_when_undefined(problem, record_property):
     """Degenerate designs: finite G; where an objective cannot be computed the design is infeasible."""
+    if problem.name not in ("qtt", "qtt_section"):
+        pytest.skip("degenerate designs are listed for the platform problems; the FAST problems' extremes are "
+                    "the bounds corners above")
     designs = QTT_DEGENERATE if problem.name == "qtt" else SECTION_DEGENERATE
     X = np.array([[design[v] for v in problem.variable_names] for design in designs.values()])
     assert np.all((problem.xl <= X) & (X <= problem.xu))
