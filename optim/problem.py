@@ -201,17 +201,24 @@ class Problem(ABC):
     ) -> tuple[dict[str, NDArray[np.float64]], dict[str, NDArray[np.float64]]]:
         """All objectives and constraints of a population, by name; ``X[name]`` has shape (n,)."""
 
-    def aggregate_terms(self, objective_terms, constraint_terms, n: int):
+    def aggregate_terms(self, objective_terms, constraint_terms, n: int,
+                        undefined: NDArray[np.bool_] | None = None, validity: Sequence[str] = ()):
         """Numeric values from per-sample terms (see :meth:`stack_terms` for the symbolic side).
 
         Each objective or constraint is given as a list of term arrays whose first axis is the
         design; its value is the worst term: the largest for a minimised objective or a constraint,
         the smallest for a maximised objective. One rule for both solver paths (DESIGN.md §3).
+        Designs marked ``undefined`` (the model could not be evaluated: a singular matrix…) get NaN
+        objectives and an infinite — later a large finite — violation of the ``validity`` constraints.
         """
         senses = {o.name: o.sense for o in self.objective_specs}
         with np.errstate(invalid="ignore", divide="ignore"):
             objectives = {k: worst_of_terms(t, n, senses[k]) for k, t in objective_terms.items()}
             constraints = {k: max_of_terms(t, n) for k, t in constraint_terms.items()}
+        if undefined is not None:
+            objectives = {k: np.where(undefined, np.nan, v) for k, v in objectives.items()}
+            for name in validity:
+                constraints[name] = np.where(undefined, np.inf, constraints[name])
         return objectives, constraints
 
     def stack_terms(self, objective_terms, constraint_terms):

@@ -710,14 +710,9 @@ class FASTCableProblem(Problem):
     def _evaluate(self, X):
         raw = self.evaluate_poses(X)
         n = len(next(iter(X.values())))
-        with np.errstate(invalid="ignore", divide="ignore"):
-            objectives, constraints = self.aggregate_terms(*self._terms(raw, X, NUMPY), n)
         broken = ~np.all(np.isfinite(raw["tensions_N"].reshape(n, -1)), axis=1)  # a singular structure matrix
-        for name in objectives:
-            objectives[name] = np.where(broken, np.nan, objectives[name])
-        for name in ("tension_min", "tension_max"):
-            constraints[name] = np.where(broken, np.inf, constraints[name])
-        return objectives, constraints
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return self.aggregate_terms(*self._terms(raw, X, NUMPY), n, broken, ("tension_min", "tension_max"))
 
     def symbolic_terms(self, x: ca.MX):
         """The NLP's view: the same :func:`cable_function` mapped over the sampled poses.

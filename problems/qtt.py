@@ -366,19 +366,15 @@ class QTTDimensionalProblem(Problem):
     def _evaluate(self, X):
         raw = self.evaluate_poses(X)
         n = len(next(iter(X.values())))
-        with np.errstate(invalid="ignore", divide="ignore"):
-            objectives, constraints = self.aggregate_terms(*self._terms(raw, X, NUMPY), n)
+        objective_terms, constraint_terms = self._terms(raw, X, NUMPY)
         singular = ~np.all(np.isfinite(raw["kappa_F"]), axis=1)
         if "max_condition_number" in self.objective_names:
             # the 2-norm condition number needs singular values (numeric only, not smooth); the SVD is
             # two thirds of the evaluation's cost (optim bench), so it is done only when asked for
             kappa = condition_numbers(raw["jacobian_h"])
             singular |= ~np.all(np.isfinite(kappa), axis=1)
-            objectives["max_condition_number"] = np.max(kappa, axis=1)
-        for name in objectives:
-            objectives[name] = np.where(singular, np.nan, objectives[name])
-        constraints["conditioning"] = np.where(singular, np.inf, constraints["conditioning"])
-        return objectives, constraints
+            objective_terms["max_condition_number"] = [kappa]
+        return self.aggregate_terms(objective_terms, constraint_terms, n, singular, ("conditioning",))
 
     def symbolic_terms(self, x: ca.MX):
         """The NLP's view: active objectives and constraints as CasADi terms (see :meth:`_terms`).
