@@ -83,9 +83,9 @@ def standing_against_front(
     if np.any(dominating):
         margins = np.min(improvement, axis=1)
         best = int(np.argmax(np.where(dominating, margins, -np.inf)))
+        change = (np.asarray(front, float)[best] - np.asarray(point, float)) / scale  # natural sense
         parts = ", ".join(
-            f"{n} {front[best, k]:.4g} vs {point[k]:.4g} ({-improvement[best, k] * 100:+.1f} %)"
-            for k, n in enumerate(names)
+            f"{n} {front[best, k]:.4g} vs {point[k]:.4g} ({change[k] * 100:+.1f} %)" for k, n in enumerate(names)
         )
         return (f"{prefix}dominated by {int(dominating.sum())} of {len(P)} front designs; the best of them "
                 f"(row {best}) improves every objective by at least {margins[best] * 100:.1f} %: {parts}")
