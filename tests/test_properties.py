@@ -163,14 +163,6 @@ def known_crash(exc: BaseException) -> str | None:
     return None
 
 
-def has_key_with_line_break(node: Any) -> bool:
-    if isinstance(node, dict):
-        return any(len(f"x{k}x".splitlines()) > 1 or has_key_with_line_break(v) for k, v in node.items())
-    if isinstance(node, list):
-        return any(has_key_with_line_break(v) for v in node)
-    return False
-
-
 def test_known_bugs_are_pinned_as_xfail_in_the_corpus():
     """Every bug tolerated by the property below is a strict xfail of the corpus: fixing it removes it here."""
     for entry in [*(entry for _, _, entries in KNOWN_CRASHES for entry in entries)]:

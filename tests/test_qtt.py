@@ -144,3 +144,14 @@ def test_leg_length_constraint_reacts_to_a_larger_workspace():
     _, constraints, feasible = wide.evaluate_design(TABLE_3_DESIGN)
     assert constraints["leg_length_max"] > 0 or constraints["leg_length_min"] > 0
     assert not feasible
+
+
+def test_gravity_wrench_basis_is_gravity_along_its_direction():
+    """w(φ) = w_cos cos φ + w_sin sin φ equals m g ĝ_B(φ) (platform.gravity_direction) at any elevation."""
+    from problems.platform import gravity_direction, gravity_wrench_basis
+
+    basis = np.array(gravity_wrench_basis(4000.0, 9.8, ca.DM.zeros(3)))
+    for phi in np.deg2rad([0.0, 5.0, 37.0, 88.0, 90.0]):
+        wrench = basis[:, 0] * np.cos(phi) + basis[:, 1] * np.sin(phi)
+        np.testing.assert_allclose(wrench[:3], 4000.0 * 9.8 * np.array(gravity_direction(phi)).ravel(), atol=1e-9)
+        np.testing.assert_array_equal(wrench[3:], 0.0)
