@@ -20,6 +20,8 @@ import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 
+from optim.atomic import atomic_path
+
 
 def default_threads() -> int:
     """Threads for mapped evaluation: the cores this process may use."""
@@ -63,10 +65,8 @@ def compiled(function: ca.Function) -> ca.Function:
                 target = Path(work) / f"{name}.so"
                 subprocess.run([compiler, "-O2", "-ffp-contract=off", "-fPIC", "-shared", str(source), "-o",
                                 str(target), "-lm"], check=True, capture_output=True, timeout=300)
-                fd, tmp = tempfile.mkstemp(dir=library.parent, suffix=".so.tmp")
-                os.close(fd)
-                shutil.copyfile(target, tmp)
-                os.replace(tmp, library)  # atomic: concurrent sweep cases never load a half-written file
+                with atomic_path(library) as tmp:  # concurrent sweep cases never load a half-written file
+                    shutil.copyfile(target, tmp)
         return ca.external(name, str(library))
     except (OSError, RuntimeError, subprocess.SubprocessError):
         return function

@@ -11,9 +11,10 @@ from __future__ import annotations
 import os
 import pickle
 import signal
-import tempfile
 from pathlib import Path
 from typing import Any
+
+from optim.atomic import atomic_write_bytes
 
 CHECKPOINT = "checkpoint.pkl"
 
@@ -40,16 +41,7 @@ class Checkpoint:
         self.data[key] = value
         if self.path is None:
             return
-        fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=self.path.parent)
-        try:
-            with os.fdopen(fd, "wb") as handle:
-                pickle.dump(self.data, handle, protocol=pickle.HIGHEST_PROTOCOL)
-                handle.flush()
-                os.fsync(handle.fileno())
-            os.replace(tmp, self.path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        atomic_write_bytes(self.path, pickle.dumps(self.data, protocol=pickle.HIGHEST_PROTOCOL))
         inject_fault("after_checkpoint")
 
     def remove(self) -> None:

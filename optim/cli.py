@@ -221,14 +221,10 @@ def _resume_target(args: argparse.Namespace) -> Path | None:
     run_dir = args.resume
     if not (run_dir / "config.yaml").is_file():
         raise InputError(f"--resume {run_dir}: not a run directory (no config.yaml)")
-    info_path = run_dir / "run.json"
-    if info_path.is_file():
-        try:
-            status = json.loads(info_path.read_text(encoding="utf-8")).get("status")
-        except json.JSONDecodeError:
-            status = None
-        if status == "completed":
-            raise InputError(f"--resume {run_dir}: the run is already completed; nothing to resume")
+    from optim.results import is_completed
+
+    if is_completed(run_dir):
+        raise InputError(f"--resume {run_dir}: the run is already completed; nothing to resume")
     args.config = str(run_dir / "config.yaml")
     return run_dir
 

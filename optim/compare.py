@@ -12,7 +12,6 @@ a two-sided Mann–Whitney rank-sum test of the hypervolumes between groups.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -22,7 +21,7 @@ from numpy.typing import NDArray
 from optim import indicators
 from optim.errors import InputError
 from optim.pareto import non_dominated_mask, sense_signs
-from optim.results import PARETO_CSV, RUN_JSON
+from optim.results import PARETO_CSV, UNREADABLE, read_run_info
 from optim.tables import numeric_columns, read_csv_table
 
 #: normalised hypervolume reference point: 10 % beyond the union's nadir
@@ -63,12 +62,9 @@ class Comparison:
         }
 
 
-def _senses_from_run(run_json: Path) -> dict[str, str] | None:
-    if not run_json.is_file():
-        return None
-    try:
-        info = json.loads(run_json.read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError):
+def _senses_from_run(run_dir: Path) -> dict[str, str] | None:
+    info = read_run_info(run_dir)
+    if info is None or info is UNREADABLE:
         return None
     return {o["name"]: o["sense"] for o in info.get("objectives", [])}
 
@@ -87,13 +83,12 @@ def _senses_from_config(config_yaml: Path) -> dict[str, str]:
 
 
 def _run_status(run_dir: Path) -> str:
-    run_json = run_dir / RUN_JSON
-    if not run_json.is_file():
+    info = read_run_info(run_dir)
+    if info is None:
         return "incomplete (no run.json: the run was killed or is still running)"
-    try:
-        status = json.loads(run_json.read_text(encoding="utf-8")).get("status", "unknown")
-    except (OSError, json.JSONDecodeError):
+    if info is UNREADABLE:
         return "of unknown state (its run.json is unreadable)"
+    status = info.get("status", "unknown")
     return "ok" if status == "completed" else status
 
 
@@ -107,11 +102,11 @@ def load_front(path: Path, group: str, senses: dict[str, str], allow_partial: bo
         status = _run_status(path)
         if status != "ok" and not allow_partial:
             raise InputError(f"{path}: run is {status}; its front may be partial (use --allow-partial to compare it)")
-        run_senses = _senses_from_run(path / RUN_JSON) or _senses_from_config(path / "config.yaml")
+        run_senses = _senses_from_run(path) or _senses_from_config(path / "config.yaml")
         label = path.name
     else:
         csv = path
-        run_senses = _senses_from_run(path.parent / RUN_JSON) or {}
+        run_senses = _senses_from_run(path.parent) or {}
         label = path.stem if path.name != PARETO_CSV else path.parent.name
     frame = read_csv_table(csv, str(csv))
     known = {**run_senses, **senses}

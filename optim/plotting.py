@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
+
+from optim.atomic import atomic_path
 
 
 def _figure():
@@ -22,17 +22,10 @@ def _figure():
 
 def save_figure(fig, path: Path, close: bool = True) -> None:
     """Save ``fig`` to ``path`` through a temporary file and a rename (then close it)."""
-    path = Path(path)
-    from optim.results import default_file_mode
-
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    os.chmod(tmp, default_file_mode())
     try:
-        fig.savefig(tmp, dpi=120, bbox_inches="tight")
-        os.replace(tmp, path)
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=120, bbox_inches="tight")
     finally:
-        Path(tmp).unlink(missing_ok=True)
         if close:
             _figure().close(fig)
 
@@ -54,7 +47,6 @@ def line_figure(
     ax.grid(True, alpha=0.3)
     ax.legend(ncol=3, fontsize="small")
     save_figure(fig, path)
-    plt.close(fig)
 
 
 def correlation_figure(path: Path, gammas: NDArray[np.float64], sigma: NDArray[np.float64], unit: str,
@@ -75,7 +67,6 @@ def correlation_figure(path: Path, gammas: NDArray[np.float64], sigma: NDArray[n
         ax.set_ylim(bottom=0)
     top.set_title(title, fontsize="medium")
     save_figure(fig, path)
-    plt.close(fig)
 
 
 def stiffness_maps_figure(path: Path, table, elevation_deg: float) -> None:
@@ -96,7 +87,6 @@ def stiffness_maps_figure(path: Path, table, elevation_deg: float) -> None:
     fig.colorbar(image, ax=axes, label="stiffness index [kN/mm]")
     fig.suptitle(f"Stiffness at elevation {elevation_deg:g}°: {low:.0f} … {high:.0f} kN/mm")
     save_figure(fig, path)
-    plt.close(fig)
 
 
 def leg_forces_comparison_figure(path: Path, elevations: NDArray[np.float64], forces: Sequence[NDArray[np.float64]],
@@ -115,7 +105,6 @@ def leg_forces_comparison_figure(path: Path, elevations: NDArray[np.float64], fo
         ax.legend(ncol=3, fontsize="small")
     np.atleast_1d(axes)[0].set_ylabel("leg force [kN] (+ compression)")
     save_figure(fig, path)
-    plt.close(fig)
 
 
 # -------------------------------------------------------------------------------------------------

@@ -8,11 +8,9 @@ it (or with ``status: interrupted``) is recognisably incomplete.
 from __future__ import annotations
 
 import json
-import os
 import platform
 import subprocess
 import sys
-import tempfile
 import time
 from datetime import UTC, datetime
 from pathlib import Path
@@ -21,6 +19,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from optim.atomic import atomic_write_text, default_file_mode  # noqa: F401 - re-exported
 from optim.errors import InputError
 from optim.problem import Problem
 from optim.solvers.base import Result
@@ -29,29 +28,6 @@ PARETO_CSV = "pareto.csv"
 HISTORY_CSV = "history.csv"
 CONFIG_YAML = "config.yaml"
 RUN_JSON = "run.json"
-
-
-def default_file_mode() -> int:
-    """rw-r--r-- less the umask: what ``open()`` would give (mkstemp's 0600 would hide results from others)."""
-    umask = os.umask(0)
-    os.umask(umask)
-    return 0o666 & ~umask
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` via a temporary file in the same directory and an atomic rename."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.chmod(tmp, default_file_mode())
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as handle:
-            handle.write(text)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def new_run_directory(root: Path, name: str, explicit: Path | None = None) -> Path:
@@ -188,17 +164,32 @@ def _json_default(value: Any) -> Any:
     raise TypeError(f"not JSON serialisable: {type(value).__name__}")
 
 
+#: read_run_info's answer for a run directory whose run.json exists but cannot be read
+UNREADABLE = {"status": "unreadable"}
+
+
+def read_run_info(run_dir: Path) -> dict[str, Any] | None:
+    """A run directory's run.json: None if it has none (killed or still running), or
+    :data:`UNREADABLE` if the file is not valid JSON. Every command that asks "is this run done?" asks here."""
+    path = Path(run_dir) / RUN_JSON
+    if not path.is_file():
+        return None
+    try:
+        info = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError, UnicodeDecodeError):
+        return UNREADABLE
+    return info if isinstance(info, dict) else UNREADABLE
+
+
+def is_completed(run_dir: Path) -> bool:
+    info = read_run_info(run_dir)
+    return info is not None and info.get("status") == "completed"
+
+
 def latest_run(root: Path, name: str) -> Path | None:
     """The most recent completed run directory under ``root/name`` (by run.json time), if any."""
     base = Path(root) / name
     if not base.is_dir():
         return None
-    runs = []
-    for run_json in base.glob(f"*/{RUN_JSON}"):
-        try:
-            info = json.loads(run_json.read_text(encoding="utf-8"))
-        except (OSError, json.JSONDecodeError):
-            continue
-        if info.get("status") == "completed":
-            runs.append((run_json.stat().st_mtime, run_json.parent))
+    runs = [((d / RUN_JSON).stat().st_mtime, d) for d in base.iterdir() if d.is_dir() and is_completed(d)]
     return max(runs)[1] if runs else None

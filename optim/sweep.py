@@ -33,7 +33,7 @@ from pydantic import Field, ValidationError, model_validator
 
 from optim.config import Int, StrictModel, describe_validation_error, read_yaml
 from optim.errors import ConfigError, InputError
-from optim.results import RUN_JSON, atomic_write_text
+from optim.results import atomic_write_text, is_completed, read_run_info
 
 SUMMARY_CSV = "summary.csv"
 
@@ -125,15 +125,8 @@ def run_case(base: str, overrides: dict[str, Any], seed: int, case_dir: str) -> 
     return row
 
 
-def _finished(case_dir: Path) -> bool:
-    try:
-        return json.loads((case_dir / RUN_JSON).read_text(encoding="utf-8")).get("status") == "completed"
-    except (OSError, json.JSONDecodeError):
-        return False
-
-
 def _finished_row(case_dir: Path) -> dict[str, Any]:
-    info = json.loads((case_dir / RUN_JSON).read_text(encoding="utf-8"))
+    info = read_run_info(case_dir)
     return {"status": "ok", "error": "", "evaluations": info["evaluations"], "front_size": info["front_size"],
             "wall_time_s": info["wall_time_s"], "skipped": True}
 
@@ -156,7 +149,7 @@ def run_sweep(
     pending = []
     for case, overrides, seed in cases:
         case_dir = out / case
-        if _finished(case_dir):
+        if is_completed(case_dir):
             rows[case] = _finished_row(case_dir)
             continue
         if case_dir.exists():

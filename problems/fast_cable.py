@@ -900,7 +900,6 @@ def fig5_figure(path: Path, result, upper: int, limits: tuple[float, float], mod
                  f"(dashed red), t_max = {limits[1]:g} kN")
     fig.tight_layout()
     save_figure(fig, path)
-    plt.close(fig)
 
 
 def cap_map_figure(path: Path, results, limits: tuple[float, float]) -> None:
@@ -941,4 +940,3 @@ def cap_map_figure(path: Path, results, limits: tuple[float, float]) -> None:
         fig.colorbar(image, ax=ax, shrink=0.7, pad=0.12, label="min(t − t_min, t_max − t) [kN]")
     fig.suptitle(f"Tension margin over the feed cap (t_min = {limits[0]:g}, t_max = {limits[1]:g} kN; red fails)")
     save_figure(fig, path)
-    plt.close(fig)

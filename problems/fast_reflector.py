@@ -667,7 +667,6 @@ def rms_figure(path: Path, table, columns: list[str], labels: list[str], require
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     save_figure(fig, path)
-    plt.close(fig)
 
 
 def fitting_error_figure(path: Path, panels, raw, side_length_m: float) -> None:
@@ -695,4 +694,3 @@ def fitting_error_figure(path: Path, panels, raw, side_length_m: float) -> None:
     right.grid(True, alpha=0.3)
     right.legend(fontsize="small")
     save_figure(fig, path)
-    plt.close(fig)
