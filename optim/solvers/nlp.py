@@ -190,17 +190,15 @@ def _row(problem: Problem, step: int, phase: str, primary: int, epsilon, solutio
     row: dict[str, object] = {"step": step, "phase": phase, "primary": problem.objectives[primary].name}
     signs = sense_signs([o.sense for o in problem.objectives])
     others = [k for k in range(problem.n_obj) if k != primary]
-    for k, objective in enumerate(problem.objectives):
-        if k in others and epsilon is not None:
-            row[f"epsilon_{objective.name}"] = float(epsilon[others.index(k)] * signs[k])
-        elif k != primary or phase != "anchor":
-            row.setdefault(f"epsilon_{objective.name}", np.nan)
+    for k, objective in enumerate(problem.objectives):  # the bound on each constrained objective, blank if none
+        bounded = k in others and epsilon is not None
+        row[f"epsilon_{objective.name}"] = float(epsilon[others.index(k)] * signs[k]) if bounded else np.nan
     row.update({
         "return_status": solution.status, "success": solution.success, "iterations": solution.iterations,
         "time_s": solution.seconds, "feasible": feasible,
     })
     for k, objective in enumerate(problem.objectives):
-        row[objective.name] = float(F[k]) if feasible or np.isfinite(F[k]) else np.nan
+        row[objective.name] = float(F[k]) if np.isfinite(F[k]) else np.nan  # feasible implies finite
     return row
 
 
