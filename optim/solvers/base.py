@@ -36,3 +36,15 @@ class Result:
     extra: dict[str, object] = field(default_factory=dict)
     #: further per-step tables written beside history.csv (file name → rows)
     tables: dict[str, list[dict[str, object]]] = field(default_factory=dict)
+
+
+def pareto_set(problem, X: NDArray[np.float64], F: NDArray[np.float64], G: NDArray[np.float64]):
+    """The mutually non-dominated rows of (X, F, G) (F in natural sense), each design once, sorted by X."""
+    from optim.pareto import non_dominated_mask, sense_signs
+
+    if not len(X):
+        return np.zeros((0, problem.n_var)), np.zeros((0, problem.n_obj)), np.zeros((0, problem.n_constr))
+    keep = non_dominated_mask(F * sense_signs([o.sense for o in problem.objectives]))
+    X, F, G = X[keep], F[keep], G[keep]
+    X, index = np.unique(X, axis=0, return_index=True)
+    return X, F[index], G[index]

@@ -15,9 +15,9 @@ import numpy as np
 
 from optim.checkpoint import Checkpoint
 from optim.config import HybridSettings
-from optim.pareto import non_dominated_mask, normalised_hypervolume, reference_point, sense_signs
+from optim.pareto import normalised_hypervolume, reference_point, sense_signs
 from optim.problem import Problem
-from optim.solvers.base import ProgressCallback, Result
+from optim.solvers.base import ProgressCallback, Result, pareto_set
 from optim.solvers.nlp import StepLog, SubproblemCache
 from optim.solvers.nsga2 import solve_nsga2
 
@@ -80,11 +80,7 @@ def solve_hybrid(problem: Problem, settings: HybridSettings, progress: ProgressC
     except KeyboardInterrupt:
         partial = True
 
-    X, F, G = np.vstack(found_X), np.vstack(found_F), np.vstack(found_G)
-    keep = non_dominated_mask(F * signs)
-    X, F, G = X[keep], F[keep], G[keep]
-    X, index = np.unique(X, axis=0, return_index=True)
-    F, G = F[index], G[index]
+    X, F, G = pareto_set(problem, np.vstack(found_X), np.vstack(found_F), np.vstack(found_G))
 
     before, after = first.F * signs, F * signs
     reference = reference_point([before, after])

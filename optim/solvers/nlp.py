@@ -28,9 +28,9 @@ from scipy.stats import qmc
 
 from optim.checkpoint import Checkpoint
 from optim.config import IpoptSettings, NLPSettings
-from optim.pareto import non_dominated_mask, sense_signs
+from optim.pareto import sense_signs
 from optim.problem import Problem
-from optim.solvers.base import ProgressCallback, Result
+from optim.solvers.base import ProgressCallback, Result, pareto_set
 
 #: IPOPT statuses after which the point is a (locally) optimal solution of its subproblem
 CONVERGED = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
@@ -308,16 +308,8 @@ class _NoAnchor(Exception):
 
 def _result(problem, solutions, history, totals, cache, *, partial: bool, failed: str | None = None,
             resumed: int = 0) -> Result:
-    if solutions:
-        X = np.array([s[0] for s in solutions])
-        F = np.array([s[1] for s in solutions])
-        G = np.array([s[2] for s in solutions])
-        keep = non_dominated_mask(F * sense_signs([o.sense for o in problem.objectives]))
-        X, F, G = X[keep], F[keep], G[keep]
-        X, index = np.unique(X, axis=0, return_index=True)
-        F, G = F[index], G[index]
-    else:
-        X, F, G = np.zeros((0, problem.n_var)), np.zeros((0, problem.n_obj)), np.zeros((0, problem.n_constr))
+    columns = [np.array([s[i] for s in solutions]) for i in range(3)] if solutions else [np.zeros((0, 1))] * 3
+    X, F, G = pareto_set(problem, *columns)  # x, F, G of each feasible solve, reduced to the front
     levels = [r for r in history if r["phase"] == "level"]
     succeeded = sum(1 for r in levels if r["return_status"] == "Solve_Succeeded")
     if partial:
