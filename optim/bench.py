@@ -144,20 +144,10 @@ def bench_problem(name: str, problem, n_designs: int = 100, loop_designs: int = 
 
 
 def _inputs(problem, X: np.ndarray):
-    """The point function's batched inputs for designs X over the problem's poses (problems with a BatchFunction)."""
-    from optim.batch import expand_pairs
-    from problems.qtt import QTTDimensionalProblem
-    from problems.qtt_section import QTTSectionProblem
-
-    if isinstance(problem, QTTDimensionalProblem):
-        pair_x, pair_pose = expand_pairs(problem.design_vector_si(
-            {n: X[:, j] for j, n in enumerate(problem.variable_names)}), problem.poses)
-        return [pair_x, pair_pose, problem.parameter_vector]
-    if isinstance(problem, QTTSectionProblem):
-        pair_d, pair_pose = expand_pairs(problem.diameters_m(
-            {n: X[:, j] for j, n in enumerate(problem.variable_names)}), problem.poses)
-        return [pair_d, pair_pose]
-    return None
+    """The point function's batched inputs for designs X over the problem's poses, where it has them."""
+    if not hasattr(problem, "pair_inputs"):
+        return None
+    return problem.pair_inputs({n: X[:, j] for j, n in enumerate(problem.variable_names)})
 
 
 def _compiled_reference(problem, X: np.ndarray) -> float | None:

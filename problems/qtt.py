@@ -311,15 +311,17 @@ class QTTDimensionalProblem(Problem):
         """(n, 10) design matrix in SI (m, rad) from named columns in mm and deg."""
         return np.column_stack([np.asarray(X[n], dtype=float) for n in VARIABLE_NAMES]) * SI_SCALE
 
+    def pair_inputs(self, X: Mapping[str, NDArray[np.float64]], poses: NDArray[np.float64] | None = None):
+        """The point function's inputs for every (design, pose) pair, design-major (see optim.batch)."""
+        pair_x, pair_pose = expand_pairs(self.design_vector_si(X), self.poses if poses is None else poses)
+        return [pair_x, pair_pose, self.parameter_vector]
+
     def evaluate_poses(
         self, X: Mapping[str, NDArray[np.float64]], poses: NDArray[np.float64] | None = None
     ) -> dict[str, NDArray[np.float64]]:
         """Raw model outputs over designs × poses: arrays shaped (n, M, …)."""
-        poses = self.poses if poses is None else poses
-        designs = self.design_vector_si(X)
-        pair_x, pair_pose = expand_pairs(designs, poses)
-        ratio, forces, jac, kappa_f, sigma, worst = self._batch(pair_x, pair_pose, self.parameter_vector)
-        n = designs.shape[0]
+        ratio, forces, jac, kappa_f, sigma, worst = self._batch(*self.pair_inputs(X, poses))
+        n = len(next(iter(X.values())))
         sigma, worst = reshape_pairs(sigma[:, :, 0], n), reshape_pairs(worst[:, :, 0], n)
         rows = self._rotation_rows
         return {

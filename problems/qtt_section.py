@@ -281,13 +281,14 @@ class QTTSectionProblem(Problem):
     def diameters_m(X: Mapping[str, NDArray[np.float64]]) -> NDArray[np.float64]:
         return np.column_stack([np.asarray(X[n], dtype=float) for n in ("d1_mm", "d2_mm", "d3_mm")]) * MM
 
+    def pair_inputs(self, X, poses: NDArray[np.float64] | None = None):
+        """The point function's inputs for every (design, pose) pair, design-major (see optim.batch)."""
+        return list(expand_pairs(self.diameters_m(X), self.poses if poses is None else poses))
+
     def evaluate_poses(self, X, poses: NDArray[np.float64] | None = None) -> dict[str, NDArray[np.float64]]:
         """Model outputs over designs × poses, arrays shaped (n, M, …)."""
-        poses = self.poses if poses is None else poses
-        d = self.diameters_m(X)
-        pair_d, pair_pose = expand_pairs(d, poses)
-        nodes, mean, stress, buckling, forces, K, wrench = self._batch(pair_d, pair_pose)
-        n = d.shape[0]
+        nodes, mean, stress, buckling, forces, K, wrench = self._batch(*self.pair_inputs(X, poses))
+        n = len(next(iter(X.values())))
         return {
             "stiffness_nodes": reshape_pairs(nodes[:, :, 0], n), "stiffness_mean": reshape_pairs(mean[:, 0, 0], n),
             "stress_ratio": reshape_pairs(stress[:, :, 0], n), "buckling_ratio": reshape_pairs(buckling[:, :, 0], n),
