@@ -12,6 +12,8 @@ problem:
                                     # 300 m rim on the sphere; the RMS changes by < 3 % between the three)
     aperture_diameter_m: 300.0      # panel centres over 0 ... 150 m of the meridian; the panel count's cap
     edge_margin_m: 0.5              # M of eq (29): r = sl - M
+    edge_margin_to: corner          # M to the hexagon's corner (eq 29 as printed); side: r = sqrt(3)/2 sl - M,
+                                    # which gives the paper's Fig 7 (3.67 mm at 7.5 m; corner: 5.00 mm)
     base_radius_ratio: 1.0          # R = r (eq 29)
     link_length_ratio: 0.5          # r = 2l (eq 29); the fitting error hardly depends on l (≈ 1e-4 mm)
     design_variables: [side_length_m]   # add edge_margin_m to optimise M too (then prefer error_span: panel)

@@ -37,6 +37,12 @@ Modelling choices (each a parameter; DESIGN.md §8):
   A1, A2 at ∓√3 r/2 along the arc and A3 at the centre (``meridian``, default); ``spatial`` takes
   it at the supports' true 3-D positions (A3 is r off the meridian), which adds the sagittal
   curvature mismatch. The mechanism itself is always the full 3-D 3-PSS with its FK.
+- **Edge margin** (``edge_margin_to``): eq (29) prints r = sl − M, M measured from a platform
+  vertex to the hexagon's corner (``corner``, default, as DESIGN.md §8 reads it); §5.1.5 calls M
+  "the distance from the movable platform edge to the reflector unit edge", which read as the
+  hexagon's *side* (the triangle's vertices towards the sides' midpoints) gives
+  r = (√3/2) sl − M (``side``). The fitting error depends on r alone, so this is a rescaling of
+  the side-length axis by √3/2.
 - **Panel distribution.** Panels tile the meridian with pitch √3 sl (hexagons across flats);
   counting them discretely makes the RMS jump with sl. The objectives use a *continuous*
   distribution of panel centres over 0 … 150 m (uniform in arc length, ``panel_weighting:
@@ -59,12 +65,16 @@ reading, continuous panel distribution:
   inputs (the centroid of the supports), which leaves the centre 2/3 of the chord sag, κ r²/4, off
   the paraboloid (κ the sphere–paraboloid curvature mismatch; the vertex panel checks this to
   0.2 %). 3.75 mm would need r² smaller by 3/4 — e.g. r = (√3/2)(sl − M), or the triangle's vertices
-  towards the hexagon's flats (3.67 mm) — which eq (29) does not say. Largest sl meeting 3.75 mm:
+  towards the hexagon's sides — which eq (29) does not say. Largest sl meeting 3.75 mm:
   6.56 m in 1D (paper: 7.5 m meets it), 5.84 m with the 1 mm actuator errors (worst case).
+  With ``edge_margin_to: side``: 3.67 mm at 7.5 m (2.2 % below Fig 7) and 7.58 m the largest sl
+  meeting 3.75 mm in 1D, so the 1D half of the paper is reproduced under that reading.
 - 2D RMS 2.95 mm at 7.5 m, *below* the 1D at every side length (2D/1D = 0.59) — the paper says above
   (§5.2.4). The mean thickness of a panel's error region (eq 37) cannot exceed its largest
   thickness, which is at the centre for a curvature mismatch (for e ∝ s²/2 − r²/4 over
-  |s| ≤ √3 r/2 the ratio is 0.589); neither support reading nor either span gives "2D above 1D".
+  |s| ≤ √3 r/2 the ratio is 0.589). None of the 16 combinations of the readings offered here
+  (support positions × span × edge margin × panel weighting) gives "2D above 1D": 2D/1D stays
+  within 0.59–0.71, where the paper's Fig 9 needs at least 1.16 at 7.5 m.
   Largest sl meeting 3.75 mm in 2D: 8.39 m (paper: below 7.0 m, Fig 9, §6), 7.72 m with the 1 mm
   actuator errors.
 - Discrete tiling (pitch √3 sl, rms_discrete.csv) at 7.5 m: 5.31 mm (1D), 3.13 mm (2D).
@@ -137,6 +147,10 @@ class FASTReflectorParameters(StrictModel):
     aperture_diameter_m: Float = Field(default=300.0, gt=0, description="illuminated aperture; panel centres "
                                                                          "over 0 … half of it, and the panel count")
     edge_margin_m: Float = Field(default=0.5, ge=0, description="M of eq (29), used when it is not a variable")
+    edge_margin_to: Literal["corner", "side"] = Field(
+        default="corner", description="what M is measured to: the hexagon's corner, r = sl − M (eq 29 as printed), "
+                                      "or its side, the triangle's vertices towards the sides' midpoints, "
+                                      "r = (√3/2) sl − M (§5.1.5's 'to the reflector unit edge')")
     base_radius_ratio: Float = Field(default=1.0, gt=0, description="R/r (eq 29: R = r)")
     link_length_ratio: Float = Field(default=0.5, gt=0, description="l/r (eq 29: r = 2l)")
     design_variables: list[Literal["side_length_m", "edge_margin_m"]] = Field(
@@ -288,12 +302,26 @@ class FASTReflectorProblem(Problem):
                               "platform")
         bounds = {v.name: (v.lower, v.upper) for v in self.variables}
         margin = bounds["edge_margin_m"][1] if "edge_margin_m" in bounds else par.edge_margin_m
-        if bounds["side_length_m"][0] <= margin:
+        reach = self.support_reach
+        if reach * bounds["side_length_m"][0] <= margin:
+            if par.edge_margin_to == "corner":
+                expected, formula = f"the edge margin M = {margin:g} m", "sl − M"
+            else:
+                expected = f"{margin / reach:.4g} m, M/(√3/2) for the edge margin M = {margin:g} m"
+                formula = "(√3/2) sl − M"
             raise ConfigError(f"{self.source}: problem.variables.side_length_m: lower bound "
-                              f"{bounds['side_length_m'][0]:g} m, expected more than the edge margin M = {margin:g} m "
-                              "(r = sl − M must stay positive, eq 29)")
+                              f"{bounds['side_length_m'][0]:g} m, expected more than {expected} "
+                              f"(r = {formula} must stay positive, eq 29)")
 
     # -- geometry ------------------------------------------------------------------------------
+
+    @property
+    def support_reach(self) -> float:
+        """The distance from the panel centre to what M is measured to, per metre of side length (eq 29).
+
+        1 to the hexagon's corner (eq 29 as printed, r = sl − M), √3/2 to its side (the apothem).
+        """
+        return 1.0 if self.parameters.edge_margin_to == "corner" else SQRT3 / 2
 
     @property
     def focal_length_m(self) -> float:
@@ -336,7 +364,7 @@ class FASTReflectorProblem(Problem):
         d = ca.SX.sym("d", 2)
         theta = ca.SX.sym("theta")
         sl, margin = d[0], d[1]
-        r = sl - margin  # eq (29)
+        r = self.support_reach * sl - margin  # eq (29): r = sl − M as printed, or (√3/2) sl − M to the side
         a = triangle_points(r)
         b = triangle_points(par.base_radius_ratio * r)
         lengths = ca.repmat(par.link_length_ratio * r, 3, 1)
@@ -604,7 +632,9 @@ class FASTReflectorProblem(Problem):
                                       f"for sl = {start:g} … {stop:g} m (continuous panel distribution)",
             str(out_dir / "rms_1d.png"): f"1D RMS and composite vs side length with the {par.requirement_mm:g} mm "
                                          f"requirement; largest sl meeting it: {limit_text('rms_1d_mm')} "
-                                         f"(composite {limit_text('rms_1d_composite_mm')}); paper: 3.75 mm at 7.5 m",
+                                         f"(composite {limit_text('rms_1d_composite_mm')}); "
+                                         f"{values['rms_1d_mm']:.2f} mm at {design['side_length_m']:g} m "
+                                         "(paper: 3.75 mm at 7.5 m)",
             str(out_dir / "rms_2d.png"): f"2D RMS and composite vs side length; largest sl meeting "
                                          f"{par.requirement_mm:g} mm: {limit_text('rms_2d_mm')} (composite "
                                          f"{limit_text('rms_2d_composite_mm')}); paper: below 7.0 m",
@@ -628,7 +658,9 @@ class FASTReflectorProblem(Problem):
             "ray_nodes_2d": par.ray_nodes,
             "composite": f"{par.input_error.model}, |dz| <= {par.input_error.max_mm} mm, through dq = Jq^-1 Jp dz",
             "smoothing_mm": par.smoothing_mm,
-            "mechanism": f"r = sl - M, R = {par.base_radius_ratio} r, l = {par.link_length_ratio} r",
+            "mechanism": (f"r = {'sl' if par.edge_margin_to == 'corner' else 'sqrt(3)/2 sl'} - M "
+                          f"(M to the hexagon's {par.edge_margin_to}), R = {par.base_radius_ratio} r, "
+                          f"l = {par.link_length_ratio} r"),
             "forward_kinematics": f"{par.newton_iterations} Newton steps from the linearisation about home",
             "panel_count": "cap area / hexagon area (3 sqrt(3)/2 sl^2)",
             "stroke": "|dK| + dz_max from the base sphere",

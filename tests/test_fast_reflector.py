@@ -6,6 +6,7 @@ model, eq 14–17), §5 (fitting errors, eq 18–38, Figs 6–9), §6. Readings:
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from pathlib import Path
@@ -284,6 +285,49 @@ def test_largest_side_length_meeting_3_75_mm(problem):
     assert problem.largest_side_length("rms_1d_mm", requirement_mm=50.0) == 10.0
 
 
+def test_margin_to_the_hexagon_side_reproduces_fig_7():
+    """§5.1.5 calls M "the distance from the movable platform edge to the reflector unit edge".
+
+    Read as the distance to the hexagon's *side* (the triangle's vertices towards the sides'
+    midpoints), r = (√3/2) sl − M instead of eq (29)'s printed sl − M. Identity: every RMS with the
+    side reading at sl equals the corner reading at (√3/2) sl (the fitting error depends on the
+    mechanism's size r alone), to 1e-10. Against the paper: 1D RMS 3.667 mm at 7.5 m, 2.2 % below
+    Fig 7's 3.75 mm (tolerance 3 %), and the largest side length meeting 3.75 mm in 1D is 7.578 m,
+    so 7.5 m meets it as §6 says. The 2D stays below the 1D (limit 9.69 m, paper < 7.0 m).
+    """
+    side = FASTReflectorProblem({"edge_margin_to": "side"})
+    side_lengths = np.array([4.0, 7.5, 10.0])
+    as_side = side.rms_table(side_lengths)
+    as_corner = FASTReflectorProblem().rms_table(math.sqrt(3) / 2 * side_lengths)
+    for name in MEASURES:
+        np.testing.assert_allclose(as_side[name], as_corner[name], rtol=1e-10, err_msg=name)
+    value = float(as_side["rms_1d_mm"].iloc[1])
+    assert value == pytest.approx(3.667, abs=0.005)
+    assert abs(value - PAPER_RMS_1D_MM) / PAPER_RMS_1D_MM < 0.03
+    assert side.largest_side_length("rms_1d_mm") == pytest.approx(7.578, abs=1e-3)
+    assert side.largest_side_length("rms_2d_mm") == pytest.approx(9.693, abs=1e-3)
+
+
+READINGS = [dict(zip(("support_deviation", "error_span", "edge_margin_to", "panel_weighting"), values, strict=True))
+            for values in itertools.product(("meridian", "spatial"), ("supports", "panel"), ("corner", "side"),
+                                            ("profile", "area"))]
+
+
+@pytest.mark.parametrize("reading", READINGS, ids=lambda r: "-".join(r.values()))
+def test_no_reading_puts_the_2d_rms_above_the_1d(reading):
+    """§5.2.4's "2D above 1D" against every combination of the readings the model offers (16).
+
+    The 2D error of a panel is the mean of |Δe| over its section (eq 37), the 1D the value at its
+    centre (eq 26); a curvature mismatch makes the centre the thickest point of the error region,
+    so the mean cannot reach it. Measured 2D/1D over sl = 4, 7, 10 m: 0.59–0.71 (the panel span
+    with the side reading is the highest); asserted below 0.75 for every reading. The paper's
+    Fig 9 (limit below 7.0 m while 1D meets 3.75 mm at 7.5 m) needs 2D/1D ≥ 1.16 at 7.5 m.
+    """
+    table = FASTReflectorProblem(reading).rms_table(np.array([4.0, 7.0, 10.0]))
+    ratio = table["rms_2d_mm"] / table["rms_1d_mm"]
+    assert np.all((ratio > 0.58) & (ratio < 0.75)), ratio.tolist()
+
+
 def test_rms_grows_monotonically_and_as_the_square_of_r(table):
     """Figs 7, 9: the RMS grows with sl; here as (sl − M)² — the error of a curvature mismatch over a panel.
 
@@ -455,6 +499,10 @@ def test_bad_geometry_is_a_one_line_config_error(capsys):
     assert message == (f"--set problem.variables.side_length_m=[0.4, 10] (on {CONFIG}): problem.variables."
                        "side_length_m: lower bound 0.4 m, expected more than the edge margin M = 0.5 m "
                        "(r = sl − M must stay positive, eq 29)")
+    message = cli_error(capsys, ["evaluate", str(CONFIG), "--set", "problem.variables.side_length_m=[0.55, 10]",
+                                 "--set", "problem.parameters.edge_margin_to=side"])
+    assert message.endswith("problem.variables.side_length_m: lower bound 0.55 m, expected more than 0.5774 m, "
+                            "M/(√3/2) for the edge margin M = 0.5 m (r = (√3/2) sl − M must stay positive, eq 29)")
     message = cli_error(capsys, ["evaluate", str(CONFIG), "--set",
                                  "problem.parameters.design_variables=[edge_margin_m]"])
     assert message == (f"--set problem.parameters.design_variables=[edge_margin_m] (on {CONFIG}): "
