@@ -5,10 +5,13 @@ an atomic rename (``os.replace``). A killed process leaves the old file or the n
 from __future__ import annotations
 
 import contextlib
+import json
+import math
 import os
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 
 def default_file_mode() -> int:
@@ -55,3 +58,27 @@ def atomic_write_text(path: Path, text: str) -> None:
 def atomic_write_bytes(path: Path, data: bytes) -> None:
     """Write ``data`` to ``path`` atomically, synced to disk before the rename."""
     _write(path, data)
+
+
+def _strict(value: Any) -> Any:
+    """``value`` with numpy scalars and arrays as Python ones, paths as text, ±inf and NaN as null."""
+    if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):  # numpy scalars and arrays
+        value = value.tolist()
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {key: _strict(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_strict(item) for item in value]
+    if isinstance(value, Path):
+        return str(value)
+    return value
+
+
+def atomic_write_json(path: Path, document: Any) -> None:
+    """Write ``document`` as strict JSON (RFC 8259) atomically: a non-finite number becomes ``null``.
+
+    Python's ``json`` would write ``Infinity``/``NaN``, which other readers (jq, JavaScript,
+    pandas with the C parser) reject; a number that cannot be stated is absent, not invented.
+    """
+    _write(path, json.dumps(_strict(document), indent=2, allow_nan=False) + "\n")

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from optim.atomic import atomic_write_text, default_file_mode  # noqa: F401 - re-exported
+from optim.atomic import atomic_write_json, atomic_write_text, default_file_mode  # noqa: F401 - re-exported
 from optim.errors import InputError
 from optim.problem import Problem
 from optim.solvers.base import Result
@@ -150,18 +150,8 @@ def write_run(
     }
     if extra:
         info.update(extra)
-    atomic_write_text(run_dir / RUN_JSON, json.dumps(info, indent=2, default=_json_default) + "\n")
+    atomic_write_json(run_dir / RUN_JSON, info)
     return info
-
-
-def _json_default(value: Any) -> Any:
-    if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, Path):
-        return str(value)
-    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
 
 
 #: read_run_info's answer for a run directory whose run.json exists but cannot be read

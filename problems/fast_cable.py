@@ -82,7 +82,6 @@ in the paper; 45° for m = 8); each cabin point sits at its anchor's angle plus 
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Mapping
 from functools import cached_property
@@ -794,7 +793,7 @@ class FASTCableProblem(Problem):
         """tensions.csv along the trajectory, a Fig 5-like figure, a cap map and summary.json."""
         import pandas as pd
 
-        from optim.results import atomic_write_text
+        from optim.atomic import atomic_write_json, atomic_write_text
 
         par = self.parameters
         out_dir = Path(out_dir)
@@ -835,7 +834,7 @@ class FASTCableProblem(Problem):
         upper, _ = group_sizes(par.n_cables)
         fig5_figure(fig5, result, upper, (t_min, t_max), mode)
         cap_map_figure(cap, results, (t_min, t_max))
-        atomic_write_text(summary_path, json.dumps(summary, indent=2) + "\n")
+        atomic_write_json(summary_path, summary)
         here = summary["modes"][mode]
         return {
             str(csv): (f"Za_deg, Az_deg, T1_kN … T{T.shape[1]}_kN, min_tension_kN, feasible … in the '{mode}' "

@@ -82,7 +82,6 @@ reading, continuous panel distribution:
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Mapping
 from functools import cached_property
@@ -580,7 +579,7 @@ class FASTReflectorProblem(Problem):
         """rms.csv and Figs 7 and 9 (RMS against side length), the panels of Fig 6, and the side-length limits."""
         import pandas as pd
 
-        from optim.results import atomic_write_text
+        from optim.atomic import atomic_write_json, atomic_write_text
 
         par = self.parameters
         out_dir = Path(out_dir)
@@ -611,7 +610,7 @@ class FASTReflectorProblem(Problem):
                       "note": "Fig 7, Fig 9, §6; see the module docstring for why 2D comes out below 1D here"},
             "modelling_choices": self.modelling_choices(),
         }
-        atomic_write_text(out_dir / "summary.json", json.dumps(summary, indent=2) + "\n")
+        atomic_write_json(out_dir / "summary.json", summary)
 
         def limit_text(name: str) -> str:
             value = limits[name]

@@ -26,10 +26,9 @@ Reproduced (tests/test_gbt.py): J⁻¹ at home and at the extreme configuration 
 
 from __future__ import annotations
 
-import json
 from functools import cached_property
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
 import casadi as ca
 import numpy as np
@@ -76,6 +75,11 @@ class Configuration(StrictModel):
         description="x_D, y_D, z_D (length unit), θx, θy, θz (deg)")
 
 
+#: a pointing coefficient: the memo's are below 0.2; 1000 is far beyond any optics and keeps the
+#: r.m.s. √(cᵀ C c) finite
+Coefficient = Annotated[Float, Field(ge=-1000.0, le=1000.0)]
+
+
 class PointingCoefficients(StrictModel):
     """Main-beam pointing error per unit pose error (Schwab §4, after Srikanth 1991).
 
@@ -84,9 +88,9 @@ class PointingCoefficients(StrictModel):
     ``√(cᵀ C c)`` for the pose error covariance C, its worst case ``Σ_j |(c·J⁺)_j| e_max``.
     """
 
-    arcsec_per_mil: tuple[Float, Float, Float] = Field(
+    arcsec_per_mil: tuple[Coefficient, Coefficient, Coefficient] = Field(
         default=(0.074, 0.054, -0.096), description="per mil (0.001 in) of x_D, y_D, z_D error, whatever the units")
-    arcsec_per_arcsec: tuple[Float, Float, Float] = Field(
+    arcsec_per_arcsec: tuple[Coefficient, Coefficient, Coefficient] = Field(
         default=(0.13, 0.0, 0.15), description="per arcsec of θx, θy, θz (θy, about the axis, does not point)")
 
 
@@ -313,8 +317,8 @@ class GBTPositionerProblem(Problem):
         """The memo's tables (eq 11–12, §3 figures) and Figures 2–3, for every configuration."""
         import pandas as pd
 
+        from optim.atomic import atomic_write_json, atomic_write_text
         from optim.plotting import correlation_figure
-        from optim.results import atomic_write_text
 
         out_dir = Path(out_dir)
         par = self.parameters
@@ -355,7 +359,7 @@ class GBTPositionerProblem(Problem):
             correlation_figure(figure, gammas, curve, unit, title=f"{configuration.name}: pose r.m.s. errors for "
                                f"σ_ℓ = {par.actuator_sigma:g} {par.length_unit} (Schwab Fig. 2/3)")
             written[str(figure)] = f"σ of each pose component against γ at '{configuration.name}'"
-        atomic_write_text(out_dir / "sensitivity.json", json.dumps(report, indent=2) + "\n")
+        atomic_write_json(out_dir / "sensitivity.json", report)
         atomic_write_text(out_dir / "correlation.csv", pd.DataFrame(rows).to_csv(index=False))
         return {
             str(out_dir / "sensitivity.json"): "J⁻¹, σ (uncorrelated and configured), worst cases with sign patterns, "

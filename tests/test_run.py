@@ -147,3 +147,17 @@ def test_default_config_gives_a_front_of_at_least_20_designs_dominating_table3(t
     F = front[problem.objective_names].to_numpy()
     t = np.array([table3[n] for n in problem.objective_names])
     assert np.any(np.all(F < t, axis=1))
+
+
+def test_json_outputs_are_strict_json_with_null_for_a_number_that_cannot_be_stated(tmp_path):
+    """run.json and the analyses' JSON files: ±inf and NaN as null (RFC 8259 has neither), numpy as Python."""
+    from optim.atomic import atomic_write_json
+
+    path = tmp_path / "doc.json"
+    atomic_write_json(path, {"inf": float("inf"), "nan": np.float64("nan"), "array": np.array([1.5, -np.inf]),
+                             "count": np.int64(3), "nested": [{"path": tmp_path}], "text": "a"})
+    text = path.read_text()
+    assert "Infinity" not in text and "NaN" not in text
+    assert json.loads(text, parse_constant=lambda name: pytest.fail(f"non-standard constant {name}")) == {
+        "inf": None, "nan": None, "array": [1.5, None], "count": 3, "nested": [{"path": str(tmp_path)}], "text": "a"}
+    assert [p.name for p in tmp_path.iterdir()] == ["doc.json"]  # no temporary left behind

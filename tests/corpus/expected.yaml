@@ -612,3 +612,7 @@ runs/003_unreadable_run_json:
 runs/004_failed_run:
   command: compare {file}
   error: '{file}: run is failed; its front may be partial (use --allow-partial to compare it)'
+
+configs/114_gbt_huge_pointing_coefficient.yaml:
+  command: evaluate {file}
+  error: '{file}: problem.parameters.pointing.arcsec_per_mil.0: got 1e+300, expected a number less than or equal to 1000'
