@@ -12,8 +12,13 @@ problem:
                                     # 300 m rim on the sphere; the RMS changes by < 3 % between the three)
     aperture_diameter_m: 300.0      # panel centres over 0 ... 150 m of the meridian; the panel count's cap
     edge_margin_m: 0.5              # M of eq (29): r = sl - M
-    edge_margin_to: corner          # M to the hexagon's corner (eq 29 as printed); side: r = sqrt(3)/2 sl - M,
-                                    # which gives the paper's Fig 7 (3.67 mm at 7.5 m; corner: 5.00 mm)
+    # The paper's figures (Fig 7, Fig 9, §6) come out under the two readings below; the self-consistent
+    # model (the 2D arc where the 3-PSS puts it, eq 30) is arc_position: mechanism, edge_margin_to: corner,
+    # and puts the 2D error *below* the 1D (problems/fast_reflector.py explains both).
+    edge_margin_to: side            # M to the hexagon's side ("to the reflector unit edge"): r = sqrt(3)/2 sl - M;
+                                    # corner: r = sl - M as eq (29) prints it
+    arc_position: through_supports  # 2D: the arc through the section's supports at +-r on the paraboloid, the
+                                    # closed region of Fig 5a / eq (36); mechanism: where the 3-PSS puts it
     base_radius_ratio: 1.0          # R = r (eq 29)
     link_length_ratio: 0.5          # r = 2l (eq 29); the fitting error hardly depends on l (≈ 1e-4 mm)
     design_variables: [side_length_m]   # add edge_margin_m to optimise M too (then prefer error_span: panel)

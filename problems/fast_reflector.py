@@ -9,17 +9,20 @@ The base reflector is a sphere of radius K (FAST: 300 m) with centre S; the illu
 300 m aperture, is pulled onto a paraboloid of focal length f with the same vertex (eq 18–19).
 Each hexagonal panel of side length sl is a piece of the base sphere carried by one 3-PSS
 mechanism whose axis passes through S (§2) and whose platform triangle has circumradius
-``r = sl − M`` (eq 29), with ``R = r`` and ``l = r/2``. The actuator inputs are the radial
-sphere→paraboloid distances at the three supports, ``ΔK_j = K − |S C_j|`` (eq 21–23); the
-forward kinematics (eq 8) then gives the panel's pose, and the panel — a rigid sphere of radius K
-moving with the platform (eq 30–33) — is compared with the paraboloid along rays from S:
-``Δe(ray) = |S A| − |S C|`` (eq 35), A on the moved panel, C on the paraboloid.
+``r = sl − M`` (eq 29; or ``(√3/2) sl − M``, below), with ``R = r`` and ``l = r/2``. The actuator
+inputs are the radial sphere→paraboloid distances at the three supports, ``ΔK_j = K − |S C_j|``
+(eq 21–23); the forward kinematics (eq 8) then gives the panel's pose, and the panel — a rigid
+sphere of radius K moving with the platform (eq 30–33) — is compared with the paraboloid along
+rays from S: ``Δe(ray) = |S A| − |S C|`` (eq 35), A on the panel, C on the paraboloid.
 
 - **1D error** (eq 24–26): Δe on the ray through the panel centre, the line on which the passive
   leg keeps the platform centre; **1D RMS** (eq 27) over the panels.
 - **2D error** (eq 36–37): the mean of |Δe| over the panel's meridian section between the
   supports' paraboloid points C_1 and C_2 (``error_span: panel`` takes the whole panel instead);
-  **2D RMS** (eq 38).
+  **2D RMS** (eq 38). The arc is either where the 3-PSS puts the panel (``arc_position:
+  mechanism``, eq 30–33 as printed) or the arc of radius K through the section's two supports at
+  ±r driven onto the paraboloid (``through_supports``: Fig 5a's "closed region", whose ends
+  C_1, C_2 are eq 36's limits — the supports at the fitting position A'_j are the points C_j).
 - **Composite** (eq 28, §5.2.3): the same with actuator input errors |δz_j| ≤ δz_max = 1 mm, through
   the mechanism's error model δq = J_q⁻¹J_p δz (eq 9, 17). ``worst_case`` (default) takes, per
   panel, the worst of the 8 sign patterns ±δz_max (the error is linear in δz and |·| convex, so the
@@ -57,27 +60,43 @@ Modelling choices (each a parameter; DESIGN.md §8):
   shared with its neighbours). The whole 500 m reflector would be ×3.3 (≈ 1730 panels at 7.5 m,
   the paper's "about 2000").
 
-Reproduced (tests/test_fast_reflector.py), K = 300 m, f = 0.467 K, M = 0.5 m, R = r = 2l, meridian
-reading, continuous panel distribution:
+Against the paper (tests/test_fast_reflector.py), K = 300 m, f = 0.467 K, M = 0.5 m, R = r = 2l,
+meridian supports, continuous panel distribution. configs/fast_reflector.yaml takes the readings
+that reproduce the published figures (``edge_margin_to: side``, ``arc_position:
+through_supports``); the self-consistent model is the parameters' default (``corner``,
+``mechanism``):
 
-- 1D RMS 5.00 mm at sl = 7.5 m against the paper's 3.75 mm (Fig 7): 33 % above it. Not a units or
-  focal-length matter: eq (26) through the 3-PSS moves the platform centre by the *mean* of the three
-  inputs (the centroid of the supports), which leaves the centre 2/3 of the chord sag, κ r²/4, off
-  the paraboloid (κ the sphere–paraboloid curvature mismatch; the vertex panel checks this to
-  0.2 %). 3.75 mm would need r² smaller by 3/4 — e.g. r = (√3/2)(sl − M), or the triangle's vertices
-  towards the hexagon's sides — which eq (29) does not say. Largest sl meeting 3.75 mm:
-  6.56 m in 1D (paper: 7.5 m meets it), 5.84 m with the 1 mm actuator errors (worst case).
-  With ``edge_margin_to: side``: 3.67 mm at 7.5 m (2.2 % below Fig 7) and 7.58 m the largest sl
-  meeting 3.75 mm in 1D, so the 1D half of the paper is reproduced under that reading.
-- 2D RMS 2.95 mm at 7.5 m, *below* the 1D at every side length (2D/1D = 0.59) — the paper says above
-  (§5.2.4). The mean thickness of a panel's error region (eq 37) cannot exceed its largest
-  thickness, which is at the centre for a curvature mismatch (for e ∝ s²/2 − r²/4 over
-  |s| ≤ √3 r/2 the ratio is 0.589). None of the 16 combinations of the readings offered here
-  (support positions × span × edge margin × panel weighting) gives "2D above 1D": 2D/1D stays
-  within 0.59–0.71, where the paper's Fig 9 needs at least 1.16 at 7.5 m.
-  Largest sl meeting 3.75 mm in 2D: 8.39 m (paper: below 7.0 m, Fig 9, §6), 7.72 m with the 1 mm
-  actuator errors.
-- Discrete tiling (pitch √3 sl, rms_discrete.csv) at 7.5 m: 5.31 mm (1D), 3.13 mm (2D).
+================================================  ===========  ===============  ===============
+statement (paper)                                 paper        config reading   self-consistent
+================================================  ===========  ===============  ===============
+1D RMS at sl = 7.5 m (Fig 7, §5.1.5)              3.75 mm      3.667 mm         4.999 mm
+largest sl meeting 3.75 mm, 1D (§6: 7.5 m meets)  ≥ 7.5 m      7.578 m          6.563 m
+2D RMS against 1D at every sl (§5.2.4)            above        ×1.32            ×0.59
+largest sl meeting 3.75 mm, 2D (Fig 9, §6)        < 7.0 m      6.669 m          8.394 m
+the same with the 1 mm actuator errors, 1D / 2D   —            6.742 / 5.936 m  5.838 / 7.722 m
+================================================  ===========  ===============  ===============
+
+Why two readings, and why they do not agree with each other:
+
+- **1D.** The 3-PSS moves the platform centre by the *mean* of its three inputs (the centroid of
+  the supports), which leaves the centre κ r²/4 off the paraboloid (κ the sphere–paraboloid
+  curvature mismatch; the vertex panel checks this to 0.2 %). With eq (29)'s r = sl − M that is
+  5.00 mm at 7.5 m, 33 % above Fig 7; f does not explain it (0.476 K and 0.4611 K change the RMS
+  by +2.8 % and −1.0 %). §5.1.5 calls M "the distance from the movable platform edge to the
+  reflector unit edge": measured to the hexagon's *side* (the triangle's vertices towards the
+  sides' midpoints), r = (√3/2) sl − M and the 1D RMS is 3.667 mm, 2.2 % below Fig 7.
+- **2D.** Where the 3-PSS puts the panel (eq 30), the mean thickness of a section's error region
+  (eq 37) cannot exceed its thickness at the centre, the largest for a curvature mismatch (for
+  e ∝ r²/4 − s²/2 over |s| ≤ √3 r/2 the ratio is 0.589): 2D below 1D under all 16 combinations
+  of the other readings (0.59–0.71), where the paper says above. The paper's own figure of the 2D
+  error, a region *closed* at C_1 and C_2, is an arc through the supports; with them at ±r in
+  the section its mean thickness is κ r²/3, 4/3 of the 1D's κ r²/4 — 2D above 1D at every sl,
+  and below 3.75 mm only under 6.67 m, as Fig 9 and §6 say. The price: the 2D then places the
+  panel by two supports at ±r while the 1D places it by the mechanism's three (the section
+  through the centre meets the triangle at ∓√3 r/2 and its centre), and eq (30) says both use the
+  same pose. No single placement gives both of the paper's results; the config states the choice.
+- Discrete tiling (pitch √3 sl, rms_discrete.csv) at 7.5 m, config reading: 3.90 mm (1D), 5.15 mm
+  (2D); the continuous distribution is the objective because it is smooth in sl.
 """
 
 from __future__ import annotations
@@ -157,6 +176,10 @@ class FASTReflectorParameters(StrictModel):
     support_deviation: Literal["meridian", "spatial"] = Field(
         default="meridian", description="where ΔK_j is taken: the supports' meridian projections (the paper's "
                                         "planar §5) or their 3-D positions")
+    arc_position: Literal["mechanism", "through_supports"] = Field(
+        default="mechanism", description="the panel arc of the 2D error: where the 3-PSS puts it (eq 30–33), or "
+                                         "through the section's supports at ±r on the paraboloid (Fig 5a, 8: a "
+                                         "closed region between C_1 and C_2)")
     error_span: Literal["supports", "panel"] = Field(
         default="supports", description="2D error over C_1…C_2 (eq 36) or over the whole panel's meridian section")
     panel_weighting: Literal["profile", "area"] = Field(
@@ -402,8 +425,33 @@ class FASTReflectorProblem(Problem):
 
         e_1d, g_1d = error(-e_z, paraboloid_distance(-e_z, K, f))  # eq (24)–(26)
 
+        if par.arc_position == "through_supports":
+            # Fig 5a, 8 and eq (36) as a planar figure: the section's supports A_1, A_2 at ±r (R = r) driven
+            # along their rays onto the paraboloid (A'_j = C_j, eq 23; |S A'_j| = |S C_j| − δz_j with the input
+            # errors of eq 28), the arc of radius K through them: a closed error region between C_1 and C_2
+            dz = ca.SX.sym("dz", 2)
+            section_rays = [ray(S - ca.sqrt(K**2 - r**2) * e_z + side * r * e_y) for side in (-1, 1)]
+            section_distance = [paraboloid_distance(u, K, f) for u in section_rays]
+            moved = [S + (section_distance[j] - dz[j]) * section_rays[j] for j in (0, 1)]
+            chord = moved[1] - moved[0]
+            half_chord = ca.norm_2(chord) / 2
+            towards_S = ca.cross(e_x, chord) / (2 * half_chord)  # in the meridian plane
+            arc_offset = S - ((moved[0] + moved[1]) / 2 + ca.sqrt(K**2 - half_chord**2) * towards_S)
+            no_error = ca.DM.zeros(2)
+
+            def section_error(u, parabola_distance):
+                """Δe on ray u against the arc through the supports, and its sensitivity to δz_1, δz_2 (1×3)."""
+                e = sphere_distance(u, arc_offset, K)[0] - parabola_distance
+                gain = ca.substitute(ca.jacobian(e, dz), dz, no_error)
+                return ca.substitute(e, dz, no_error), ca.horzcat(gain, 0)
+
+            section_ends = [S + section_distance[j] * section_rays[j] for j in (0, 1)]
+        else:
+            section_error = error
+            section_ends = [S + support_distance[j] * support_rays[j] for j in (0, 1)]
+
         if par.error_span == "supports":
-            ends = [S + support_distance[j] * support_rays[j] for j in (0, 1)]  # C_1, C_2
+            ends = section_ends  # C_1, C_2
         else:
             half = SQRT3 * sl / 2
             edges = [ray(S - ca.sqrt(K**2 - half**2) * e_z + s * half * e_y) for s in (-1, 1)]
@@ -415,7 +463,7 @@ class FASTReflectorProblem(Problem):
             y = 0.5 * (y_lo + y_hi) + 0.5 * (y_hi - y_lo) * xi
             C = ca.vertcat(0, y, y**2 / (4.0 * f))  # eq (18)
             distance = ca.norm_2(C - S)
-            e, g = error((C - S) / distance, distance)
+            e, g = section_error((C - S) / distance, distance)
             errors.append(e)
             gains.append(g)
             ys.append(y)
@@ -651,6 +699,7 @@ class FASTReflectorProblem(Problem):
             "focal_length": f"f = {par.focal_ratio} K = {self.focal_length_m:.3f} m (eq 18: 0.467 K; text 0.476 K)",
             "vertex": "paraboloid and sphere share the vertex (eq 18-19)",
             "support_deviation": par.support_deviation,
+            "arc_position_2d": par.arc_position,
             "error_span_2d": par.error_span,
             "panel_distribution": f"continuous over 0..{par.aperture_diameter_m / 2:g} m, {par.panel_weighting} "
                                   f"weighting, {par.panel_nodes} Gauss-Legendre nodes",

@@ -18,9 +18,12 @@ import pytest
 from scipy.optimize import brentq
 
 from optim.cli import main
+from optim.config import load_config
+from optim.registry import build_problem
 from problems.fast_reflector import (
     PAPER_LIMIT_2D_M,
     PAPER_RMS_1D_MM,
+    PAPER_SIDE_LENGTH_M,
     FASTReflectorProblem,
     deviation_profile,
 )
@@ -308,24 +311,113 @@ def test_margin_to_the_hexagon_side_reproduces_fig_7():
     assert side.largest_side_length("rms_2d_mm") == pytest.approx(9.693, abs=1e-3)
 
 
-READINGS = [dict(zip(("support_deviation", "error_span", "edge_margin_to", "panel_weighting"), values, strict=True))
-            for values in itertools.product(("meridian", "spatial"), ("supports", "panel"), ("corner", "side"),
-                                            ("profile", "area"))]
+READING_KEYS = ("arc_position", "support_deviation", "error_span", "edge_margin_to", "panel_weighting")
+READINGS = [dict(zip(READING_KEYS, values, strict=True))
+            for values in itertools.product(("mechanism", "through_supports"), ("meridian", "spatial"),
+                                            ("supports", "panel"), ("corner", "side"), ("profile", "area"))]
 
 
 @pytest.mark.parametrize("reading", READINGS, ids=lambda r: "-".join(r.values()))
-def test_no_reading_puts_the_2d_rms_above_the_1d(reading):
-    """§5.2.4's "2D above 1D" against every combination of the readings the model offers (16).
+def test_2d_against_1d_under_every_reading(reading):
+    """§5.2.4's "2D above 1D" against every combination of the readings the model offers (32).
 
-    The 2D error of a panel is the mean of |Δe| over its section (eq 37), the 1D the value at its
-    centre (eq 26); a curvature mismatch makes the centre the thickest point of the error region,
-    so the mean cannot reach it. Measured 2D/1D over sl = 4, 7, 10 m: 0.59–0.71 (the panel span
-    with the side reading is the highest); asserted below 0.75 for every reading. The paper's
-    Fig 9 (limit below 7.0 m while 1D meets 3.75 mm at 7.5 m) needs 2D/1D ≥ 1.16 at 7.5 m.
+    With the panel arc where the 3-PSS puts it (eq 30, ``mechanism``) the 2D error of a panel is the
+    mean of |Δe| over its section (eq 37) and the 1D its value at the centre (eq 26); a curvature
+    mismatch makes the centre the thickest point of the error region, so the mean cannot reach it:
+    2D/1D = 0.59–0.71 over sl = 4, 7, 10 m, asserted below 0.75. Only with the arc through the
+    section's supports at ±r (``through_supports``, the closed region of Fig 5a) is the 2D above the
+    1D: 4/3 at leading order (κr²/3 against κr²/4) with the meridian supports, 0.96–1.43 over all
+    the others (asserted within 0.9–1.5). The paper's Fig 9 needs at least 1.16 at 7.5 m.
     """
     table = FASTReflectorProblem(reading).rms_table(np.array([4.0, 7.0, 10.0]))
     ratio = table["rms_2d_mm"] / table["rms_1d_mm"]
-    assert np.all((ratio > 0.58) & (ratio < 0.75)), ratio.tolist()
+    if reading["arc_position"] == "mechanism":
+        assert np.all((ratio > 0.58) & (ratio < 0.75)), ratio.tolist()
+    elif reading["support_deviation"] == "meridian" and reading["error_span"] == "supports":
+        np.testing.assert_allclose(ratio, 1.321, atol=0.002)
+    else:
+        assert np.all((ratio > 0.9) & (ratio < 1.5)), ratio.tolist()
+
+
+def test_the_configs_reading_reproduces_figs_7_and_9():
+    """configs/fast_reflector.yaml (M to the hexagon's side, the 2D arc through the supports) against the paper.
+
+    | statement                                   | paper           | here     |
+    |---------------------------------------------|-----------------|----------|
+    | 1D RMS at sl = 7.5 m (Fig 7, §5.1.5)         | 3.75 mm         | 3.667 mm |
+    | 7.5 m meets 3.75 mm in 1D (§6)               | yes             | up to 7.578 m |
+    | 2D RMS above the 1D at every sl (§5.2.4)     | yes             | ×1.32, 4–10 m |
+    | largest sl meeting 3.75 mm in 2D (Fig 9, §6) | below 7.0 m     | 6.669 m  |
+
+    Tolerance on the 1D value 3 % (2.2 % reached): the paper gives it as read off its Fig 7 and
+    leaves the panel distribution open (the discrete tiling gives 3.9 mm); the limits are pinned to
+    1 mm of side length.
+    """
+    problem = build_problem(load_config(CONFIG))
+    table = problem.rms_table(np.arange(4.0, 10.0 + 1e-9, 0.25))
+    at_7_5 = table.set_index("side_length_m").loc[7.5]
+    assert at_7_5["rms_1d_mm"] == pytest.approx(3.667, abs=0.005)
+    assert abs(at_7_5["rms_1d_mm"] - PAPER_RMS_1D_MM) / PAPER_RMS_1D_MM < 0.03
+    assert np.all(table["rms_2d_mm"] > table["rms_1d_mm"])
+    np.testing.assert_allclose(table["rms_2d_mm"] / table["rms_1d_mm"], 1.321, atol=0.002)
+    r2 = (math.sqrt(3) / 2 * table["side_length_m"] - 0.5) ** 2  # Figs 7, 9: growing as r², the sag of a mismatch
+    for name in MEASURES:
+        assert np.all(np.diff(table[name]) > 0), name
+    for name in ("rms_1d_mm", "rms_2d_mm"):
+        assert (table[name] / r2).max() / (table[name] / r2).min() < 1.015, name
+    limits = {name: problem.largest_side_length(name) for name in MEASURES}
+    expected = {"rms_1d_mm": 7.578, "rms_2d_mm": 6.669, "rms_1d_composite_mm": 6.742, "rms_2d_composite_mm": 5.936}
+    for name, value in expected.items():
+        assert limits[name] == pytest.approx(value, abs=1e-3), name
+    assert limits["rms_1d_mm"] > PAPER_SIDE_LENGTH_M and limits["rms_2d_mm"] < PAPER_LIMIT_2D_M
+
+
+def circle_through(p1: np.ndarray, p2: np.ndarray, radius: float, towards: np.ndarray) -> np.ndarray:
+    """Centre of the circle of ``radius`` through two points of a plane, on the side of ``towards``."""
+    middle, chord = (p1 + p2) / 2, p2 - p1
+    normal = np.array([-chord[1], chord[0]]) / np.linalg.norm(chord)
+    offset = math.sqrt(radius**2 - (np.linalg.norm(chord) / 2) ** 2) * normal
+    return middle + offset if np.dot(towards - middle, offset) > 0 else middle - offset
+
+
+def test_arc_through_the_supports_against_a_direct_planar_construction():
+    """``through_supports``: the 2D error against a planar construction in (y'', z'') written here.
+
+    At a panel 0.3 rad from the vertex: supports at ±r along the sphere (r = 7 m), their rays from S
+    cut the parabola (eq 18) at C_1, C_2, the circle of radius K through C_1 and C_2, and the mean
+    of |Δe| over y'' ∈ [y_C1, y_C2] by 400-point Gauss–Legendre (the model's 32 points integrate the
+    smooth lens to 1e-12 m): agreement to 1e-9 m. At the vertex
+    the region's largest thickness is 3/2 of its mean (a parabolic lens), the 2D is 4/3 of the 1D
+    (κr²/3 against the 3-PSS centre's κr²/4), both to 0.5 %, and the worst case of ±1 mm on the two
+    supports adds 1 mm (to 2 %): both supports moving together shift the whole arc.
+    """
+    # the smooth |·| of the objectives (ε = 0.01 mm) would add ~ε²/2|Δe| and up to ε at the region's ends
+    problem = FASTReflectorProblem({"arc_position": "through_supports", "smoothing_mm": 1e-7})
+    theta, r = 0.3, 7.0
+    raw = problem.evaluate_panels({"side_length_m": np.array([7.5])}, np.array([theta, 0.0]))
+    S = np.array([0.0, K])
+
+    def parabola_point(angle: float) -> np.ndarray:
+        direction = np.array([math.sin(angle), -math.cos(angle)])
+        t = brentq(lambda t: (S + t * direction)[1] - (S + t * direction)[0] ** 2 / (4 * F), 0.0, K)
+        return S + t * direction
+
+    C1, C2 = parabola_point(theta - math.asin(r / K)), parabola_point(theta + math.asin(r / K))
+    centre = circle_through(C1, C2, K, S)
+    nodes, weights = np.polynomial.legendre.leggauss(400)
+    errors = []
+    for y in (C1[0] + C2[0]) / 2 + (C2[0] - C1[0]) / 2 * nodes:
+        C = np.array([y, y * y / (4 * F)])
+        u = (C - S) / np.linalg.norm(C - S)
+        w = S - centre
+        to_arc = -u @ w + math.sqrt((u @ w) ** 2 - w @ w + K * K)
+        errors.append(to_arc - np.linalg.norm(C - S))
+    expected = weights @ np.abs(errors) / 2
+    assert raw["e_2d"][0, 0] == pytest.approx(expected, abs=1e-9)
+    vertex = {name: raw[name][0, 1] for name in ("e_1d", "e_2d", "e_2d_composite")}
+    assert np.abs(raw["ray_error"][0, 1]).max() / vertex["e_2d"] == pytest.approx(1.5, rel=5e-3)
+    assert vertex["e_2d"] / abs(vertex["e_1d"]) == pytest.approx(4 / 3, rel=5e-3)
+    assert vertex["e_2d_composite"] - vertex["e_2d"] == pytest.approx(1e-3, rel=0.02)
 
 
 def test_rms_grows_monotonically_and_as_the_square_of_r(table):
@@ -394,6 +486,8 @@ def symbolic_values(problem: FASTReflectorProblem):
 @pytest.mark.parametrize("settings", [
     {},
     {"design_variables": ["side_length_m", "edge_margin_m"], "error_span": "panel", "support_deviation": "spatial"},
+    {"design_variables": ["side_length_m", "edge_margin_m"], "arc_position": "through_supports",
+     "edge_margin_to": "side"},
 ])
 def test_symbolic_and_numeric_agree(settings):
     """DESIGN.md §3: the NLP's graph and the numeric batch agree to 1e-9 relative, and its gradient is exact.
@@ -450,7 +544,7 @@ def test_nsga2_run_gives_a_front(tmp_path):
                                    "g_forward_kinematics"]
     assert len(front) >= 8
     assert np.all(np.diff(front["rms_2d_mm"]) > 0) and np.all(np.diff(front["n_panels"]) < 0)
-    problem = FASTReflectorProblem()
+    problem = build_problem(load_config(CONFIG))
     again = problem.evaluate(front[["side_length_m"]].to_numpy())
     assert again.feasible.all()
     np.testing.assert_allclose(again.F, front[["rms_2d_mm", "n_panels"]].to_numpy(), rtol=1e-12)
@@ -458,7 +552,7 @@ def test_nsga2_run_gives_a_front(tmp_path):
 
 def test_nlp_run_converges_and_finds_the_side_length_limit(tmp_path):
     """The ε-constraint NLP: every subproblem Solve_Succeeded; with the requirement on, the fewest panels
-    are at the largest side length meeting 3.75 mm in 2D (8.394 m, to 1e-5 m)."""
+    are at the largest side length meeting 3.75 mm in 2D (6.669 m, to 1e-5 m)."""
     out = tmp_path / "nlp"
     assert main(["run", str(CONFIG), "--out", str(out), "--quiet", "--set", "algorithm={name: nlp, n_levels: 5}"]) == 0
     history = pd.read_csv(out / "history.csv")
@@ -471,7 +565,8 @@ def test_nlp_run_converges_and_finds_the_side_length_limit(tmp_path):
                  "--set", "problem.constraints.meets_requirement=true"]) == 0
     front = pd.read_csv(out / "pareto.csv")
     best = front.loc[front["n_panels"].idxmin()]
-    assert best["side_length_m"] == pytest.approx(FASTReflectorProblem().largest_side_length("rms_2d_mm"), abs=1e-5)
+    limit = build_problem(load_config(CONFIG)).largest_side_length("rms_2d_mm")
+    assert best["side_length_m"] == pytest.approx(limit, abs=1e-5)
 
 
 def test_analyze_writes_the_rms_table_and_figures(tmp_path, capsys):
@@ -479,15 +574,15 @@ def test_analyze_writes_the_rms_table_and_figures(tmp_path, capsys):
     out = tmp_path / "fr"
     assert main(["analyze", str(CONFIG), "--out", str(out), "--set", f"output.root={tmp_path / 'none'}"]) == 0
     text = capsys.readouterr().out
-    assert "largest sl meeting it: 6.563 m (composite 5.838 m)" in text
-    assert "largest sl meeting 3.75 mm: 8.394 m (composite 7.722 m)" in text
+    assert "largest sl meeting it: 7.578 m (composite 6.742 m); 3.67 mm at 7.5 m (paper: 3.75 mm at 7.5 m)" in text
+    assert "largest sl meeting 3.75 mm: 6.669 m (composite 5.936 m); paper: below 7.0 m" in text
     table = pd.read_csv(out / "rms.csv")
     assert list(table.columns) == ["side_length_m", *MEASURES]
     assert table["side_length_m"].tolist() == pytest.approx(list(np.arange(4.0, 10.01, 0.25)))
     for name in ("rms_1d.png", "rms_2d.png", "fitting_errors.png"):
         assert (out / name).stat().st_size > 20_000
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["largest_side_length_meeting_requirement_m"]["rms_2d_mm"] == pytest.approx(8.394, abs=1e-3)
+    assert summary["largest_side_length_meeting_requirement_m"]["rms_2d_mm"] == pytest.approx(6.669, abs=1e-3)
     assert summary["forward_kinematics_failures"] == 0
     discrete = pd.read_csv(out / "rms_discrete.csv")
     assert np.any(np.diff(discrete["profile_panels"]) == 0)  # a discrete count is piecewise constant in sl
@@ -495,14 +590,14 @@ def test_analyze_writes_the_rms_table_and_figures(tmp_path, capsys):
 
 def test_bad_geometry_is_a_one_line_config_error(capsys):
     """A side-length bound that leaves r = sl − M ≤ 0, or design variables without the side length."""
-    message = cli_error(capsys, ["evaluate", str(CONFIG), "--set", "problem.variables.side_length_m=[0.4, 10]"])
-    assert message == (f"--set problem.variables.side_length_m=[0.4, 10] (on {CONFIG}): problem.variables."
-                       "side_length_m: lower bound 0.4 m, expected more than the edge margin M = 0.5 m "
-                       "(r = sl − M must stay positive, eq 29)")
-    message = cli_error(capsys, ["evaluate", str(CONFIG), "--set", "problem.variables.side_length_m=[0.55, 10]",
-                                 "--set", "problem.parameters.edge_margin_to=side"])
-    assert message.endswith("problem.variables.side_length_m: lower bound 0.55 m, expected more than 0.5774 m, "
-                            "M/(√3/2) for the edge margin M = 0.5 m (r = (√3/2) sl − M must stay positive, eq 29)")
+    message = cli_error(capsys, ["evaluate", str(CONFIG), "--set", "problem.variables.side_length_m=[0.4, 10]",
+                                 "--set", "problem.parameters.edge_margin_to=corner"])
+    assert message.endswith("problem.variables.side_length_m: lower bound 0.4 m, expected more than the edge margin "
+                            "M = 0.5 m (r = sl − M must stay positive, eq 29)")
+    message = cli_error(capsys, ["evaluate", str(CONFIG), "--set", "problem.variables.side_length_m=[0.55, 10]"])
+    assert message == (f"--set problem.variables.side_length_m=[0.55, 10] (on {CONFIG}): problem.variables."
+                       "side_length_m: lower bound 0.55 m, expected more than 0.5774 m, M/(√3/2) for the edge "
+                       "margin M = 0.5 m (r = (√3/2) sl − M must stay positive, eq 29)")
     message = cli_error(capsys, ["evaluate", str(CONFIG), "--set",
                                  "problem.parameters.design_variables=[edge_margin_m]"])
     assert message == (f"--set problem.parameters.design_variables=[edge_margin_m] (on {CONFIG}): "
