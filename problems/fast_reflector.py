@@ -20,11 +20,16 @@ rays from S: ``Δe(ray) = |S A| − |S C|`` (eq 35), A on the panel, C on the pa
 - **2D error** (eq 36–37): the mean of |Δe| over the panel's meridian section between the
   supports' paraboloid points C_1 and C_2 (``error_span: panel`` takes the whole panel instead);
   **2D RMS** (eq 38). The arc is either where the 3-PSS puts the panel (``arc_position:
-  mechanism``, eq 30–33 as printed) or the arc of radius K through the section's two supports at
-  ±r driven onto the paraboloid (``through_supports``: Fig 5a's "closed region", whose ends
-  C_1, C_2 are eq 36's limits — the supports at the fitting position A'_j are the points C_j).
+  mechanism``, eq 30–33 as printed) or an arc of radius K through the paraboloid points C_1, C_2
+  of the rays a platform radius r either side of the centre (``through_supports``): the paper's
+  planar figure of the 2D error (Fig 5a, 8), a region *closed* at eq (36)'s limits, with A_1, A_2
+  drawn at the arc's ends and driven onto the paraboloid (A'_j = C_j). No pair of the
+  mechanism's supports lies at ±r in the section (they are at ∓√3r/2, or at −r and r/2), so
+  this is a constructed arc, not a pose of the mechanism; it closes its region at C_1, C_2 and
+  so takes ``error_span: supports`` only.
 - **Composite** (eq 28, §5.2.3): the same with actuator input errors |δz_j| ≤ δz_max = 1 mm, through
-  the mechanism's error model δq = J_q⁻¹J_p δz (eq 9, 17). ``worst_case`` (default) takes, per
+  the mechanism's error model δq = J_q⁻¹J_p δz (eq 9, 17); with ``through_supports`` the 2D arc
+  moves with the errors of its two supports alone. ``worst_case`` (default) takes, per
   panel, the worst of the 8 sign patterns ±δz_max (the error is linear in δz and |·| convex, so the
   worst case over the box is at a vertex); ``all_equal`` takes δz = (1, 1, 1) mm as printed.
 
@@ -40,14 +45,22 @@ Modelling choices (each a parameter; DESIGN.md §8):
   A1, A2 at ∓√3 r/2 along the arc and A3 at the centre (``meridian``, default); ``spatial`` takes
   it at the supports' true 3-D positions (A3 is r off the meridian), which adds the sagittal
   curvature mismatch. The mechanism itself is always the full 3-D 3-PSS with its FK.
+- **Support orientation** (``support_orientation``): the triangle symmetric about the meridian (a
+  vertex perpendicular to it, ``symmetric``, default) or with a vertex on it pointing to the
+  aperture's centre or rim (``vertex_inward``, ``vertex_outward``). The orientation changes the
+  1D error only through the mismatch's third-order terms: 3.614 / 3.667 / 3.720 mm at 7.5 m with
+  the side margin, the symmetric one the mean of the other two, as over a ring of panels, which
+  take every orientation against their meridians.
 - **Edge margin** (``edge_margin_to``): eq (29) prints r = sl − M, M measured from a platform
   vertex to the hexagon's corner (``corner``, default, as DESIGN.md §8 reads it); §5.1.5 calls M
   "the distance from the movable platform edge to the reflector unit edge", which read as the
   hexagon's *side* (the triangle's vertices towards the sides' midpoints) gives
-  r = (√3/2) sl − M (``side``). The fitting error depends on r alone, so this is a rescaling of
-  the side-length axis by √3/2.
-- **Panel distribution.** Panels tile the meridian with pitch √3 sl (hexagons across flats);
-  counting them discretely makes the RMS jump with sl. The objectives use a *continuous*
+  r = (√3/2) sl − M (``side``). The hexagon is turned to match the triangle's symmetric vertex:
+  flats across the meridian for ``corner`` (the section spans ±√3 sl/2 of the panel), corners on
+  it for ``side`` (±sl).
+- **Panel distribution.** Panels tile the meridian (the discrete check: pitch √3 sl, or 1.5 sl
+  with the corners on it); counting them discretely makes the RMS jump with sl. The objectives
+  use a *continuous*
   distribution of panel centres over 0 … 150 m (uniform in arc length, ``panel_weighting:
   profile``; ``area`` weights by sin θ, every panel of the cap), integrated by Gauss–Legendre
   quadrature, so that the RMS is smooth in sl for the NLP. `analyze` also reports the discrete
@@ -87,16 +100,23 @@ Why two readings, and why they do not agree with each other:
   sides' midpoints), r = (√3/2) sl − M and the 1D RMS is 3.667 mm, 2.2 % below Fig 7.
 - **2D.** Where the 3-PSS puts the panel (eq 30), the mean thickness of a section's error region
   (eq 37) cannot exceed its thickness at the centre, the largest for a curvature mismatch (for
-  e ∝ r²/4 − s²/2 over |s| ≤ √3 r/2 the ratio is 0.589): 2D below 1D under all 16 combinations
-  of the other readings (0.59–0.71), where the paper says above. The paper's own figure of the 2D
-  error, a region *closed* at C_1 and C_2, is an arc through the supports; with them at ±r in
-  the section its mean thickness is κ r²/3, 4/3 of the 1D's κ r²/4 — 2D above 1D at every sl,
-  and below 3.75 mm only under 6.67 m, as Fig 9 and §6 say. The price: the 2D then places the
-  panel by two supports at ±r while the 1D places it by the mechanism's three (the section
-  through the centre meets the triangle at ∓√3 r/2 and its centre), and eq (30) says both use the
-  same pose. No single placement gives both of the paper's results; the config states the choice.
-- Discrete tiling (pitch √3 sl, rms_discrete.csv) at 7.5 m, config reading: 3.90 mm (1D), 5.15 mm
-  (2D); the continuous distribution is the objective because it is smooth in sl.
+  e ∝ r²/4 − s²/2 over |s| ≤ √3 r/2 the ratio is 0.589): 2D/1D = 0.59–0.76 under all 24
+  combinations of the other readings with the section between the supports. Over the whole panel
+  the parts beyond the supports lift it to 1.05 at 4 m, but never to 1 at 7 m (at most 0.955),
+  where the paper has it above 1.16. The paper's own figure of the 2D error, a region *closed*
+  at C_1 and C_2, is an arc through its two supports; drawn a platform
+  radius r either side of the centre, its mean thickness is κ r²/3, 4/3 of the 1D's κ r²/4 — 2D
+  above 1D at every sl, and below 3.75 mm only under 6.67 m, as Fig 9 and §6 say. The price: the
+  2D then places the panel by a constructed arc through C(±r) while the 1D places it by the
+  mechanism's three supports (the section through the centre meets the triangle at ∓√3 r/2 and
+  its centre), and eq (30) says both use the same pose. No single placement gives both of the
+  paper's results (an independent check of 144 readings — placements, orientations, margins,
+  spans, weightings, f — found none with 2D above 1D at every sl; the largest ratio at 7.5 m was
+  0.94); the config states the choice.
+- With a vertex on the meridian and the mechanism's own pose, the section's region *is* closed
+  (at −r and r/2, to 0.2 mm), but its mean is 3/4 of the centre's error (3κr²/16 against κr²/4).
+- Discrete tiling (rms_discrete.csv) at 7.5 m, config reading: 3.43 mm (1D), 4.53 mm (2D); the
+  continuous distribution is the objective because it is smooth in sl.
 """
 
 from __future__ import annotations
@@ -176,10 +196,13 @@ class FASTReflectorParameters(StrictModel):
     support_deviation: Literal["meridian", "spatial"] = Field(
         default="meridian", description="where ΔK_j is taken: the supports' meridian projections (the paper's "
                                         "planar §5) or their 3-D positions")
+    support_orientation: Literal["symmetric", "vertex_inward", "vertex_outward"] = Field(
+        default="symmetric", description="the support triangle against the meridian: a vertex perpendicular to it "
+                                         "(symmetric), or on it pointing to the aperture's centre or to its rim")
     arc_position: Literal["mechanism", "through_supports"] = Field(
         default="mechanism", description="the panel arc of the 2D error: where the 3-PSS puts it (eq 30–33), or "
-                                         "through the section's supports at ±r on the paraboloid (Fig 5a, 8: a "
-                                         "closed region between C_1 and C_2)")
+                                         "through the paraboloid points C_1, C_2 a platform radius either side "
+                                         "of the centre (Fig 5a, 8: a closed region; a constructed arc)")
     error_span: Literal["supports", "panel"] = Field(
         default="supports", description="2D error over C_1…C_2 (eq 36) or over the whole panel's meridian section")
     panel_weighting: Literal["profile", "area"] = Field(
@@ -324,6 +347,9 @@ class FASTReflectorProblem(Problem):
                               "platform")
         bounds = {v.name: (v.lower, v.upper) for v in self.variables}
         margin = bounds["edge_margin_m"][1] if "edge_margin_m" in bounds else par.edge_margin_m
+        if par.arc_position == "through_supports" and par.error_span != "supports":
+            raise ConfigError(f"{where}.error_span: got '{par.error_span}' with arc_position 'through_supports', "
+                              "expected 'supports': the arc through the supports closes its error region at them")
         reach = self.support_reach
         if reach * bounds["side_length_m"][0] <= margin:
             if par.edge_margin_to == "corner":
@@ -344,6 +370,16 @@ class FASTReflectorProblem(Problem):
         1 to the hexagon's corner (eq 29 as printed, r = sl − M), √3/2 to its side (the apothem).
         """
         return 1.0 if self.parameters.edge_margin_to == "corner" else SQRT3 / 2
+
+    @property
+    def panel_half_width(self) -> float:
+        """Half the panel's extent along the meridian, per metre of side length.
+
+        The triangle's symmetric vertex points across the meridian; for it to point at a hexagon's
+        corner (``edge_margin_to: corner``) the hexagon's flats cross the meridian, √3/2 sl either
+        side of the centre; at a side's midpoint (``side``), its corners lie on the meridian, sl away.
+        """
+        return SQRT3 / 2 if self.parameters.edge_margin_to == "corner" else 1.0
 
     @property
     def focal_length_m(self) -> float:
@@ -394,7 +430,16 @@ class FASTReflectorProblem(Problem):
         e_x = ca.DM([1.0, 0.0, 0.0])
         e_y = ca.vertcat(0, ca.cos(theta), ca.sin(theta))  # the meridian tangent: mechanism y (Fig 3, 5)
         e_z = ca.vertcat(0, -ca.sin(theta), ca.cos(theta))  # towards S: the mechanism and passive-leg axis
-        E = ca.horzcat(e_x, e_y, e_z)
+        # The support triangle against the meridian: mechanism axes (x, y) in the world, the coordinate
+        # giving each support's place along the meridian, and the two supports at the section's ends.
+        if par.support_orientation == "symmetric":  # vertex 3 (at x = −r) perpendicular: ∓√3r/2 and 0
+            mechanism_x, mechanism_y, along_sign, meridian_axis, section_supports = e_x, e_y, 1, 1, (0, 1)
+        elif par.support_orientation == "vertex_inward":  # vertex 3 towards the aperture's centre: −r, r/2
+            mechanism_x, mechanism_y, along_sign, meridian_axis, section_supports = e_y, -e_x, 1, 0, (2, 0)
+        else:  # vertex_outward, towards the rim: −r/2, r
+            mechanism_x, mechanism_y, along_sign, meridian_axis, section_supports = -e_y, e_x, -1, 0, (0, 2)
+        E = ca.horzcat(mechanism_x, mechanism_y, e_z)
+        along = [along_sign * a[meridian_axis, j] for j in range(3)]  # each support's meridian coordinate
         s0 = ca.sqrt(K**2 - r**2)  # S above the platform plane (the supports lie on the sphere)
         q_home = home_pose(a, b, lengths)
         base_origin = S - (s0 + q_home[0]) * e_z
@@ -403,9 +448,9 @@ class FASTReflectorProblem(Problem):
             return (point - S) / ca.norm_2(point - S)
 
         if par.support_deviation == "meridian":
-            support_rays = [ray(S - ca.sqrt(K**2 - a[1, j] ** 2) * e_z + a[1, j] * e_y) for j in range(3)]
+            support_rays = [ray(S - ca.sqrt(K**2 - along[j] ** 2) * e_z + along[j] * e_y) for j in range(3)]
         else:
-            support_rays = [ray(S - s0 * e_z + a[0, j] * e_x + a[1, j] * e_y) for j in range(3)]
+            support_rays = [ray(S - s0 * e_z + E[:, :2] @ a[:2, j]) for j in range(3)]
         support_distance = [paraboloid_distance(u, K, f) for u in support_rays]
         delta_K = ca.vertcat(*[K - t for t in support_distance])  # eq (23)
 
@@ -426,9 +471,10 @@ class FASTReflectorProblem(Problem):
         e_1d, g_1d = error(-e_z, paraboloid_distance(-e_z, K, f))  # eq (24)–(26)
 
         if par.arc_position == "through_supports":
-            # Fig 5a, 8 and eq (36) as a planar figure: the section's supports A_1, A_2 at ±r (R = r) driven
-            # along their rays onto the paraboloid (A'_j = C_j, eq 23; |S A'_j| = |S C_j| − δz_j with the input
-            # errors of eq 28), the arc of radius K through them: a closed error region between C_1 and C_2
+            # Fig 5a, 8 and eq (36) as a planar figure: supports A_1, A_2 drawn a platform radius r either side
+            # of the centre (R = r), driven along their rays onto the paraboloid (A'_j = C_j, eq 23; |S A'_j| =
+            # |S C_j| − δz_j with the input errors of eq 28), the arc of radius K through them: a closed error
+            # region between C_1 and C_2. No pair of the mechanism's supports lies there: a constructed arc.
             dz = ca.SX.sym("dz", 2)
             section_rays = [ray(S - ca.sqrt(K**2 - r**2) * e_z + side * r * e_y) for side in (-1, 1)]
             section_distance = [paraboloid_distance(u, K, f) for u in section_rays]
@@ -448,12 +494,12 @@ class FASTReflectorProblem(Problem):
             section_ends = [S + section_distance[j] * section_rays[j] for j in (0, 1)]
         else:
             section_error = error
-            section_ends = [S + support_distance[j] * support_rays[j] for j in (0, 1)]
+            section_ends = [S + support_distance[j] * support_rays[j] for j in section_supports]
 
         if par.error_span == "supports":
             ends = section_ends  # C_1, C_2
         else:
-            half = SQRT3 * sl / 2
+            half = self.panel_half_width * sl
             edges = [ray(S - ca.sqrt(K**2 - half**2) * e_z + s * half * e_y) for s in (-1, 1)]
             ends = [S + paraboloid_distance(u, K, f) * u for u in edges]
         nodes, weights = np.polynomial.legendre.leggauss(par.ray_nodes)
@@ -595,11 +641,16 @@ class FASTReflectorProblem(Problem):
         return float(brentq(excess, bounds.lower, bounds.upper, xtol=1e-6))
 
     def discrete_panels(self, side_length_m: float, design: Mapping[str, float] | None = None):
-        """The meridian tiled by hexagons across flats (pitch √3 sl), one at the vertex: per-panel errors."""
+        """The meridian tiled by hexagons, one at the vertex: per-panel errors.
+
+        With the flats across the meridian (``edge_margin_to: corner``) a column of hexagons, pitch
+        √3 sl; with the corners on it (``side``) the two columns either side of it alternate, pitch
+        1.5 sl (their centres, √3 sl/2 off the meridian, are evaluated on it).
+        """
         import pandas as pd
 
         K = self.parameters.sphere_radius_m
-        pitch = SQRT3 * side_length_m
+        pitch = (SQRT3 if self.parameters.edge_margin_to == "corner" else 1.5) * side_length_m
         count = int(np.floor(K * self.aperture_angle_rad / pitch + 1e-9)) + 1
         theta = np.arange(count) * pitch / K
         X = {"side_length_m": np.array([side_length_m])}
@@ -699,6 +750,7 @@ class FASTReflectorProblem(Problem):
             "focal_length": f"f = {par.focal_ratio} K = {self.focal_length_m:.3f} m (eq 18: 0.467 K; text 0.476 K)",
             "vertex": "paraboloid and sphere share the vertex (eq 18-19)",
             "support_deviation": par.support_deviation,
+            "support_orientation": par.support_orientation,
             "arc_position_2d": par.arc_position,
             "error_span_2d": par.error_span,
             "panel_distribution": f"continuous over 0..{par.aperture_diameter_m / 2:g} m, {par.panel_weighting} "

@@ -311,32 +311,56 @@ def test_margin_to_the_hexagon_side_reproduces_fig_7():
     assert side.largest_side_length("rms_2d_mm") == pytest.approx(9.693, abs=1e-3)
 
 
-READING_KEYS = ("arc_position", "support_deviation", "error_span", "edge_margin_to", "panel_weighting")
-READINGS = [dict(zip(READING_KEYS, values, strict=True))
-            for values in itertools.product(("mechanism", "through_supports"), ("meridian", "spatial"),
-                                            ("supports", "panel"), ("corner", "side"), ("profile", "area"))]
+def test_support_orientation_moves_the_1d_error_at_third_order_only():
+    """A vertex on the meridian, towards the aperture's centre or its rim, against the symmetric triangle.
+
+    The mean of the three inputs cancels the mismatch's first-order (tilt) term for every
+    orientation and its second-order term is the same (Σ y_j² = 3r²/2); only the third-order term
+    differs, with opposite signs for the two vertex directions: 3.614, 3.667, 3.720 mm at 7.5 m
+    (side margin), the symmetric value the mean of the others to 0.02 %.
+    """
+    values = {orientation: FASTReflectorProblem({"edge_margin_to": "side", "support_orientation": orientation})
+              .design_values({"side_length_m": 7.5})["rms_1d_mm"]
+              for orientation in ("vertex_inward", "symmetric", "vertex_outward")}
+    assert list(values.values()) == pytest.approx([3.614, 3.667, 3.720], abs=0.001)
+    assert values["symmetric"] == pytest.approx((values["vertex_inward"] + values["vertex_outward"]) / 2, rel=2e-4)
+
+
+READING_KEYS = ("arc_position", "support_deviation", "error_span", "edge_margin_to", "panel_weighting",
+                "support_orientation")
+READINGS = [reading for values in itertools.product(
+    ("mechanism", "through_supports"), ("meridian", "spatial"), ("supports", "panel"), ("corner", "side"),
+    ("profile", "area"), ("symmetric", "vertex_inward", "vertex_outward"))
+    if (reading := dict(zip(READING_KEYS, values, strict=True)))["arc_position"] == "mechanism"
+    or reading["error_span"] == "supports"]
 
 
 @pytest.mark.parametrize("reading", READINGS, ids=lambda r: "-".join(r.values()))
-def test_2d_against_1d_under_every_reading(reading):
-    """§5.2.4's "2D above 1D" against every combination of the readings the model offers (32).
+def test_2d_against_1d_under_every_reading(reading, monkeypatch):
+    """§5.2.4's "2D above 1D at every side length" against every combination of the readings offered (72).
 
-    With the panel arc where the 3-PSS puts it (eq 30, ``mechanism``) the 2D error of a panel is the
-    mean of |Δe| over its section (eq 37) and the 1D its value at the centre (eq 26); a curvature
-    mismatch makes the centre the thickest point of the error region, so the mean cannot reach it:
-    2D/1D = 0.59–0.71 over sl = 4, 7, 10 m, asserted below 0.75. Only with the arc through the
-    section's supports at ±r (``through_supports``, the closed region of Fig 5a) is the 2D above the
-    1D: 4/3 at leading order (κr²/3 against κr²/4) with the meridian supports, 0.96–1.43 over all
-    the others (asserted within 0.9–1.5). The paper's Fig 9 needs at least 1.16 at 7.5 m.
+    With the panel arc where the 3-PSS puts it (eq 30, ``mechanism``; 48 readings) the 2D error of
+    a panel is the mean of |Δe| over its section (eq 37) and the 1D its value at the centre (eq 26);
+    a curvature mismatch makes the centre the thickest point between the supports, so the mean
+    cannot reach it: 2D/1D = 0.59–0.76 over sl = 4, 7, 10 m with the section between the supports.
+    Taking the whole panel (``error_span: panel``) adds the parts beyond the supports, up to 1.05
+    at 4 m with the hexagon's corners on the meridian (±sl), but never 1 at 7 m or 10 m (at most
+    0.955): asserted below 0.96 there and below 1.06 anywhere. The paper's Fig 9 needs at least
+    1.16 at 7.5 m. Only the arc through C(±r) (``through_supports``, the closed region of Fig 5a;
+    24 readings) puts 2D above 1D at every sl: 4/3 at leading order (κr²/3 against κr²/4) with the
+    meridian supports (1.29–1.36 over the orientations), 1.07–1.15 with the spatial ones.
     """
+    monkeypatch.setenv("OPTIM_JIT", "0")  # 72 graphs evaluated at 3 designs: the virtual machine, not 72 compilations
     table = FASTReflectorProblem(reading).rms_table(np.array([4.0, 7.0, 10.0]))
-    ratio = table["rms_2d_mm"] / table["rms_1d_mm"]
+    ratio = (table["rms_2d_mm"] / table["rms_1d_mm"]).to_numpy()
     if reading["arc_position"] == "mechanism":
-        assert np.all((ratio > 0.58) & (ratio < 0.75)), ratio.tolist()
-    elif reading["support_deviation"] == "meridian" and reading["error_span"] == "supports":
-        np.testing.assert_allclose(ratio, 1.321, atol=0.002)
+        assert np.all(ratio > 0.58) and np.all(ratio[1:] < 0.96) and ratio[0] < 1.06, ratio.tolist()
+        if reading["error_span"] == "supports":
+            assert np.all(ratio < 0.77), ratio.tolist()
+    elif reading["support_deviation"] == "meridian":
+        assert np.all((ratio > 1.28) & (ratio < 1.37)), ratio.tolist()
     else:
-        assert np.all((ratio > 0.9) & (ratio < 1.5)), ratio.tolist()
+        assert np.all((ratio > 1.06) & (ratio < 1.16)), ratio.tolist()
 
 
 def test_the_configs_reading_reproduces_figs_7_and_9():
@@ -598,6 +622,9 @@ def test_bad_geometry_is_a_one_line_config_error(capsys):
     assert message == (f"--set problem.variables.side_length_m=[0.55, 10] (on {CONFIG}): problem.variables."
                        "side_length_m: lower bound 0.55 m, expected more than 0.5774 m, M/(√3/2) for the edge "
                        "margin M = 0.5 m (r = (√3/2) sl − M must stay positive, eq 29)")
+    message = cli_error(capsys, ["evaluate", str(CONFIG), "--set", "problem.parameters.error_span=panel"])
+    assert message.endswith("problem.parameters.error_span: got 'panel' with arc_position 'through_supports', "
+                            "expected 'supports': the arc through the supports closes its error region at them")
     message = cli_error(capsys, ["evaluate", str(CONFIG), "--set",
                                  "problem.parameters.design_variables=[edge_margin_m]"])
     assert message == (f"--set problem.parameters.design_variables=[edge_margin_m] (on {CONFIG}): "
