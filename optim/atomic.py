@@ -62,7 +62,7 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
 
 def _strict(value: Any) -> Any:
     """``value`` with numpy scalars and arrays as Python ones, paths as text, ±inf and NaN as null."""
-    if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):  # numpy scalars and arrays
+    if hasattr(value, "tolist"):  # numpy scalars and arrays
         value = value.tolist()
     if isinstance(value, float):
         return value if math.isfinite(value) else None
@@ -75,10 +75,15 @@ def _strict(value: Any) -> Any:
     return value
 
 
-def atomic_write_json(path: Path, document: Any) -> None:
-    """Write ``document`` as strict JSON (RFC 8259) atomically: a non-finite number becomes ``null``.
+def json_text(document: Any) -> str:
+    """``document`` as strict JSON (RFC 8259), indented: a non-finite number becomes ``null``.
 
     Python's ``json`` would write ``Infinity``/``NaN``, which other readers (jq, JavaScript,
     pandas with the C parser) reject; a number that cannot be stated is absent, not invented.
     """
-    _write(path, json.dumps(_strict(document), indent=2, allow_nan=False) + "\n")
+    return json.dumps(_strict(document), indent=2, allow_nan=False)
+
+
+def atomic_write_json(path: Path, document: Any) -> None:
+    """Write ``document`` as strict JSON (:func:`json_text`) atomically."""
+    _write(path, json_text(document) + "\n")

@@ -8,7 +8,6 @@ one-line message naming the file, the key path, the value and what was expected;
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 import signal
@@ -19,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from optim.atomic import json_text
 from optim.errors import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED, InputError
 
 DESCRIPTION = """\
@@ -325,21 +325,13 @@ def choose_design(args: argparse.Namespace, problem, loaded) -> tuple[dict[str, 
     return dict(problem.reference_design), f"{loaded.path}: problem.reference_design"
 
 
-def _finite_or_none(value: float) -> float | None:
-    return value if math.isfinite(value) else None
-
-
 def cmd_evaluate(args: argparse.Namespace) -> int:
     loaded, problem = _load(args)
     design, source = choose_design(args, problem, loaded)
     objectives, constraints, feasible = problem.evaluate_design(design)
     if args.json:
-        print(json.dumps({
-            "design": design,
-            "objectives": {k: _finite_or_none(v) for k, v in objectives.items()},
-            "constraints": constraints,
-            "feasible": feasible,
-        }, indent=2))
+        print(json_text({"design": design, "objectives": objectives, "constraints": constraints,
+                         "feasible": feasible}))
         return EXIT_OK
     width = max(len(n) for n in [*design, *objectives, *constraints, "-"])
     print(f"design ({source}):")
@@ -459,7 +451,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
         import pandas as pd
 
         atomic_write_text(args.csv, pd.DataFrame(result.rows).to_csv(index=False))
-    print(json.dumps(result.as_dict(), indent=2) if args.json else format_table(result))
+    print(json_text(result.as_dict()) if args.json else format_table(result))
     if args.baseline is not None:
         failures = regressions(result, args.baseline, args.fail_if_worse if args.fail_if_worse is not None else 0.0)
         if args.fail_if_worse is not None:
