@@ -125,7 +125,7 @@ import math
 from collections.abc import Mapping
 from functools import cached_property
 from pathlib import Path
-from typing import Literal
+from typing import Literal, NamedTuple
 
 import casadi as ca
 import numpy as np
@@ -156,6 +156,24 @@ PAPER_RMS_1D_MM = 3.75
 PAPER_LIMIT_2D_M = 7.0
 #: the focal ratios f/K in play (DESIGN.md §8)
 FOCAL_RATIO_EQ_18, FOCAL_RATIO_TEXT, FOCAL_RATIO_FAST = 0.467, 0.476, 0.4611
+
+class HexagonReading(NamedTuple):
+    """How the support triangle sits in its hexagonal panel, per metre of side length (eq 29)."""
+
+    reach: float  #: panel centre → what M is measured to: r = reach·sl − M
+    half_width: float  #: half the panel's extent along the meridian (``error_span: panel``)
+    pitch: float  #: panel centres along the meridian in the discrete check
+    radius_formula: str  #: r in words, for messages
+
+
+#: ``edge_margin_to``. The triangle's symmetric vertex points across the meridian, so for it to point at
+#: a hexagon's corner the hexagon's flats cross the meridian (a column of panels, pitch √3 sl); at a side's
+#: midpoint (the apothem √3/2 sl) its corners lie on the meridian, and the two columns either side of it
+#: alternate (pitch 1.5 sl; their centres, √3 sl/2 off the meridian, are evaluated on it).
+HEXAGON_READINGS = {
+    "corner": HexagonReading(reach=1.0, half_width=SQRT3 / 2, pitch=SQRT3, radius_formula="sl − M"),
+    "side": HexagonReading(reach=SQRT3 / 2, half_width=1.0, pitch=1.5, radius_formula="(√3/2) sl − M"),
+}
 
 #: the RMS measures, by objective name → the point function's per-panel output
 MEASURES = {
@@ -350,36 +368,20 @@ class FASTReflectorProblem(Problem):
         if par.arc_position == "through_supports" and par.error_span != "supports":
             raise ConfigError(f"{where}.error_span: got '{par.error_span}' with arc_position 'through_supports', "
                               "expected 'supports': the arc through the supports closes its error region at them")
-        reach = self.support_reach
+        reach = self.hexagon.reach
         if reach * bounds["side_length_m"][0] <= margin:
-            if par.edge_margin_to == "corner":
-                expected, formula = f"the edge margin M = {margin:g} m", "sl − M"
-            else:
-                expected = f"{margin / reach:.4g} m, M/(√3/2) for the edge margin M = {margin:g} m"
-                formula = "(√3/2) sl − M"
+            expected = (f"the edge margin M = {margin:g} m" if reach == 1.0
+                        else f"{margin / reach:.4g} m, M/(√3/2) for the edge margin M = {margin:g} m")
             raise ConfigError(f"{self.source}: problem.variables.side_length_m: lower bound "
                               f"{bounds['side_length_m'][0]:g} m, expected more than {expected} "
-                              f"(r = {formula} must stay positive, eq 29)")
+                              f"(r = {self.hexagon.radius_formula} must stay positive, eq 29)")
 
     # -- geometry ------------------------------------------------------------------------------
 
     @property
-    def support_reach(self) -> float:
-        """The distance from the panel centre to what M is measured to, per metre of side length (eq 29).
-
-        1 to the hexagon's corner (eq 29 as printed, r = sl − M), √3/2 to its side (the apothem).
-        """
-        return 1.0 if self.parameters.edge_margin_to == "corner" else SQRT3 / 2
-
-    @property
-    def panel_half_width(self) -> float:
-        """Half the panel's extent along the meridian, per metre of side length.
-
-        The triangle's symmetric vertex points across the meridian; for it to point at a hexagon's
-        corner (``edge_margin_to: corner``) the hexagon's flats cross the meridian, √3/2 sl either
-        side of the centre; at a side's midpoint (``side``), its corners lie on the meridian, sl away.
-        """
-        return SQRT3 / 2 if self.parameters.edge_margin_to == "corner" else 1.0
+    def hexagon(self) -> HexagonReading:
+        """Where M is measured to and how the hexagon lies against the meridian (``edge_margin_to``)."""
+        return HEXAGON_READINGS[self.parameters.edge_margin_to]
 
     @property
     def focal_length_m(self) -> float:
@@ -422,7 +424,7 @@ class FASTReflectorProblem(Problem):
         d = ca.SX.sym("d", 2)
         theta = ca.SX.sym("theta")
         sl, margin = d[0], d[1]
-        r = self.support_reach * sl - margin  # eq (29): r = sl − M as printed, or (√3/2) sl − M to the side
+        r = self.hexagon.reach * sl - margin  # eq (29): r = sl − M as printed, or (√3/2) sl − M to the side
         a = triangle_points(r)
         b = triangle_points(par.base_radius_ratio * r)
         lengths = ca.repmat(par.link_length_ratio * r, 3, 1)
@@ -499,7 +501,7 @@ class FASTReflectorProblem(Problem):
         if par.error_span == "supports":
             ends = section_ends  # C_1, C_2
         else:
-            half = self.panel_half_width * sl
+            half = self.hexagon.half_width * sl
             edges = [ray(S - ca.sqrt(K**2 - half**2) * e_z + s * half * e_y) for s in (-1, 1)]
             ends = [S + paraboloid_distance(u, K, f) * u for u in edges]
         nodes, weights = np.polynomial.legendre.leggauss(par.ray_nodes)
@@ -641,16 +643,11 @@ class FASTReflectorProblem(Problem):
         return float(brentq(excess, bounds.lower, bounds.upper, xtol=1e-6))
 
     def discrete_panels(self, side_length_m: float, design: Mapping[str, float] | None = None):
-        """The meridian tiled by hexagons, one at the vertex: per-panel errors.
-
-        With the flats across the meridian (``edge_margin_to: corner``) a column of hexagons, pitch
-        √3 sl; with the corners on it (``side``) the two columns either side of it alternate, pitch
-        1.5 sl (their centres, √3 sl/2 off the meridian, are evaluated on it).
-        """
+        """The meridian tiled by hexagons (pitch ``hexagon.pitch``), one at the vertex: per-panel errors."""
         import pandas as pd
 
         K = self.parameters.sphere_radius_m
-        pitch = (SQRT3 if self.parameters.edge_margin_to == "corner" else 1.5) * side_length_m
+        pitch = self.hexagon.pitch * side_length_m
         count = int(np.floor(K * self.aperture_angle_rad / pitch + 1e-9)) + 1
         theta = np.arange(count) * pitch / K
         X = {"side_length_m": np.array([side_length_m])}

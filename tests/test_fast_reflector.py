@@ -44,6 +44,12 @@ def problem() -> FASTReflectorProblem:
 
 
 @pytest.fixture(scope="module")
+def config_problem() -> FASTReflectorProblem:
+    """The problem as configs/fast_reflector.yaml sets it (the readings that give the paper's figures)."""
+    return build_problem(load_config(CONFIG))
+
+
+@pytest.fixture(scope="module")
 def table(problem) -> pd.DataFrame:
     return problem.rms_table(np.arange(4.0, 10.0 + 1e-9, 0.25))
 
@@ -363,7 +369,7 @@ def test_2d_against_1d_under_every_reading(reading, monkeypatch):
         assert np.all((ratio > 1.06) & (ratio < 1.16)), ratio.tolist()
 
 
-def test_the_configs_reading_reproduces_figs_7_and_9():
+def test_the_configs_reading_reproduces_figs_7_and_9(config_problem):
     """configs/fast_reflector.yaml (M to the hexagon's side, the 2D arc through the supports) against the paper.
 
     | statement                                   | paper           | here     |
@@ -377,7 +383,7 @@ def test_the_configs_reading_reproduces_figs_7_and_9():
     leaves the panel distribution open (the discrete tiling gives 3.9 mm); the limits are pinned to
     1 mm of side length.
     """
-    problem = build_problem(load_config(CONFIG))
+    problem = config_problem
     table = problem.rms_table(np.arange(4.0, 10.0 + 1e-9, 0.25))
     at_7_5 = table.set_index("side_length_m").loc[7.5]
     assert at_7_5["rms_1d_mm"] == pytest.approx(3.667, abs=0.005)
@@ -558,7 +564,7 @@ def test_unconverged_forward_kinematics_makes_the_design_infeasible():
 # -- the command line ------------------------------------------------------------------------------------
 
 
-def test_nsga2_run_gives_a_front(tmp_path):
+def test_nsga2_run_gives_a_front(tmp_path, config_problem):
     """A short NSGA-II run: a feasible front, RMS rising as the panel count falls, reproduced on re-evaluation."""
     out = tmp_path / "run"
     assert main(["run", str(CONFIG), "--out", str(out), "--quiet", "--set", "algorithm.pop_size=16",
@@ -568,13 +574,12 @@ def test_nsga2_run_gives_a_front(tmp_path):
                                    "g_forward_kinematics"]
     assert len(front) >= 8
     assert np.all(np.diff(front["rms_2d_mm"]) > 0) and np.all(np.diff(front["n_panels"]) < 0)
-    problem = build_problem(load_config(CONFIG))
-    again = problem.evaluate(front[["side_length_m"]].to_numpy())
+    again = config_problem.evaluate(front[["side_length_m"]].to_numpy())
     assert again.feasible.all()
     np.testing.assert_allclose(again.F, front[["rms_2d_mm", "n_panels"]].to_numpy(), rtol=1e-12)
 
 
-def test_nlp_run_converges_and_finds_the_side_length_limit(tmp_path):
+def test_nlp_run_converges_and_finds_the_side_length_limit(tmp_path, config_problem):
     """The ε-constraint NLP: every subproblem Solve_Succeeded; with the requirement on, the fewest panels
     are at the largest side length meeting 3.75 mm in 2D (6.669 m, to 1e-5 m)."""
     out = tmp_path / "nlp"
@@ -589,7 +594,7 @@ def test_nlp_run_converges_and_finds_the_side_length_limit(tmp_path):
                  "--set", "problem.constraints.meets_requirement=true"]) == 0
     front = pd.read_csv(out / "pareto.csv")
     best = front.loc[front["n_panels"].idxmin()]
-    limit = build_problem(load_config(CONFIG)).largest_side_length("rms_2d_mm")
+    limit = config_problem.largest_side_length("rms_2d_mm")
     assert best["side_length_m"] == pytest.approx(limit, abs=1e-5)
 
 
