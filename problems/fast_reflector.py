@@ -449,8 +449,12 @@ class FASTReflectorProblem(Problem):
         def ray(point):
             return (point - S) / ca.norm_2(point - S)
 
+        def meridian_ray(y):
+            """The ray from S through the base sphere's point ``y`` along the meridian from the panel centre."""
+            return ray(S - ca.sqrt(K**2 - y**2) * e_z + y * e_y)
+
         if par.support_deviation == "meridian":
-            support_rays = [ray(S - ca.sqrt(K**2 - along[j] ** 2) * e_z + along[j] * e_y) for j in range(3)]
+            support_rays = [meridian_ray(along[j]) for j in range(3)]
         else:
             support_rays = [ray(S - s0 * e_z + E[:, :2] @ a[:2, j]) for j in range(3)]
         support_distance = [paraboloid_distance(u, K, f) for u in support_rays]
@@ -478,7 +482,7 @@ class FASTReflectorProblem(Problem):
             # |S C_j| − δz_j with the input errors of eq 28), the arc of radius K through them: a closed error
             # region between C_1 and C_2. No pair of the mechanism's supports lies there: a constructed arc.
             dz = ca.SX.sym("dz", 2)
-            section_rays = [ray(S - ca.sqrt(K**2 - r**2) * e_z + side * r * e_y) for side in (-1, 1)]
+            section_rays = [meridian_ray(side * r) for side in (-1, 1)]
             section_distance = [paraboloid_distance(u, K, f) for u in section_rays]
             moved = [S + (section_distance[j] - dz[j]) * section_rays[j] for j in (0, 1)]
             chord = moved[1] - moved[0]
@@ -502,7 +506,7 @@ class FASTReflectorProblem(Problem):
             ends = section_ends  # C_1, C_2
         else:
             half = self.hexagon.half_width * sl
-            edges = [ray(S - ca.sqrt(K**2 - half**2) * e_z + s * half * e_y) for s in (-1, 1)]
+            edges = [meridian_ray(side * half) for side in (-1, 1)]
             ends = [S + paraboloid_distance(u, K, f) * u for u in edges]
         nodes, weights = np.polynomial.legendre.leggauss(par.ray_nodes)
         y_lo, y_hi = ends[0][1], ends[1][1]
