@@ -109,19 +109,26 @@ def run(config: ConfigLike, overrides: Mapping[str, Any] | Sequence[str] | None 
     ``progress`` is called with each step as an :class:`optim.solvers.base.Progress`: its ``data`` the
     step's history row (generation, evaluations, feasible, front_size, hypervolume…), its ``text`` the
     line the CLI prints.
+
+    Ctrl-C (or SIGTERM) stops the solver at its next step, IPOPT solves included: the result is then
+    partial (``result.partial``, run.json ``"status": "interrupted"``) and a run directory can be
+    resumed (:mod:`optim.interrupts`).
     """
+    from optim import interrupts
+
     assembled = assemble_config(config, overrides, seed)
     started = time.time()
-    if out is not None:
-        from optim.runner import execute_run, resolved_config_yaml
+    with interrupts.handling():
+        if out is not None:
+            from optim.runner import execute_run, resolved_config_yaml
 
-        run_dir, result, info = execute_run(assembled, Path(out), progress, verbose, started)
-        return RunResult(assembled.problem, result, info, resolved_config_yaml(assembled, assembled.problem),
-                         run_dir, started)
-    from optim.runner import run_in_memory
+            run_dir, result, info = execute_run(assembled, Path(out), progress, verbose, started)
+            return RunResult(assembled.problem, result, info, resolved_config_yaml(assembled, assembled.problem),
+                             run_dir, started)
+        from optim.runner import run_in_memory
 
-    result, info, resolved = run_in_memory(assembled, progress, verbose, started)
-    return RunResult(assembled.problem, result, info, resolved, None, started)
+        result, info, resolved = run_in_memory(assembled, progress, verbose, started)
+        return RunResult(assembled.problem, result, info, resolved, None, started)
 
 
 def load_problem(name: str | type[Problem], parameters: Mapping[str, Any] | None = None, *,

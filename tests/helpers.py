@@ -54,3 +54,34 @@ def optim_child(*args: str, cwd: Path = README.parent, kill_at: str | None = Non
         env["OPTIM_KILL_AT"] = kill_at
     return subprocess.run([sys.executable, "-m", "optim", *args], cwd=cwd, env=env, capture_output=True,
                           text=True, timeout=300)
+
+
+def signalled_child(*args: str, when: str, signum: int, ignore_sigint: bool = False, timeout: float = 120.0,
+                    cwd: Path = README.parent) -> tuple[int, str, float]:
+    """`python -m optim …` in a child process, sent ``signum`` once its stderr shows a line containing ``when``.
+
+    With ``ignore_sigint`` the child starts with SIGINT ignored, as a job started in the background of a
+    non-interactive shell does. Returns (exit code, the whole stderr, seconds from the signal to the exit).
+    """
+    import signal
+    import time
+
+    env = {k: v for k, v in os.environ.items() if not k.startswith("_OPTIM") and k != "OPTIM_KILL_AT"}
+    preexec = (lambda: signal.signal(signal.SIGINT, signal.SIG_IGN)) if ignore_sigint else None
+    child = subprocess.Popen([sys.executable, "-m", "optim", *args], cwd=cwd, env=env, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.PIPE, text=True, preexec_fn=preexec)
+    lines: list[str] = []
+    sent = None
+    try:
+        assert child.stderr is not None
+        for line in child.stderr:
+            lines.append(line)
+            if sent is None and when in line:
+                child.send_signal(signum)
+                sent = time.monotonic()
+        code = child.wait(timeout=timeout)
+    finally:
+        if child.poll() is None:
+            child.kill()
+    assert sent is not None, f"the child never printed {when!r}: {''.join(lines)}"
+    return code, "".join(lines), time.monotonic() - sent

@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.stats import qmc
 
+from optim import interrupts
 from optim.algorithms import IpoptSettings, NLPSettings
 from optim.checkpoint import Checkpoint
 from optim.pareto import sense_signs
@@ -125,6 +126,7 @@ class EpsilonConstraintSubproblem:
             start = np.append(z0, t0 if np.isfinite(t0) else 0.0)
         began = time.perf_counter()
         solution = self.solver(x0=start, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=ubg)
+        interrupts.check()  # CasADi swallows a KeyboardInterrupt and reports a failed solve: it is a stop
         seconds = time.perf_counter() - began
         stats = self.solver.stats()
         z = np.clip(np.array(solution["x"]).ravel()[: self.problem.n_var], 0.0, 1.0)
@@ -218,6 +220,7 @@ class StepLog:
 
     def solve(self, primary: int, x0: NDArray[np.float64], epsilon: NDArray[np.float64] | None = None
               ) -> SubproblemSolution:
+        interrupts.check()
         if self.position < len(self.steps):
             solution = self.steps[self.position]
         else:

@@ -33,6 +33,7 @@ from pymoo.operators.mutation.pm import PM
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 from scipy.spatial.distance import cdist
 
+from optim import interrupts
 from optim.algorithms import (
     AGEMOEASettings,
     MOEADSettings,
@@ -256,6 +257,7 @@ def solve_population(problem: Problem, settings: PopulationSettings, progress: P
     start = time.perf_counter()
     try:
         while algorithm.has_next():
+            interrupts.check()
             inject_fault("mid_generation")
             algorithm.next()
             pop = algorithm.pop

@@ -1,0 +1,111 @@
+"""Every interrupt honoured (issue 16): Ctrl-C and SIGTERM stop every solver at its next step, exit 130,
+and ``--resume`` continues to the front of the uninterrupted run, byte for byte.
+
+CasADi catches a KeyboardInterrupt raised inside an IPOPT solve and reports the solve as failed
+(``NonIpopt_Exception_Thrown``); the solvers check :mod:`optim.interrupts` after every solve, so such a solve is
+an interruption: not logged, not checkpointed, solved again on resume.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+from helpers import QTT_CONFIG, SHORT_RUN, optim_child, signalled_child
+
+from optim import interrupts
+from optim.algorithms import NLPSettings
+from optim.assembly import assemble
+from optim.checkpoint import CHECKPOINT, Checkpoint
+from optim.errors import EXIT_INTERRUPTED
+from optim.solvers.nlp import StepLog, SubproblemCache
+
+ROOT = Path(__file__).resolve().parents[1]
+NLP = str(ROOT / "configs" / "qtt_nlp.yaml")
+HYBRID = str(ROOT / "configs" / "qtt_hybrid.yaml")
+SHORT_NLP = ["--set", "algorithm.n_levels=4", "--set", "algorithm.multistart=1"]
+SHORT_HYBRID = ["--set", "algorithm.pop_size=10", "--set", "algorithm.termination.n_gen=10"]
+#: "within a few seconds": the longest one step (an IPOPT solve, a generation) may take here, with margin
+PROMPT_S = 10.0
+
+
+def _interrupted_then_resumed(tmp_path: Path, config: str, settings: list[str], when: str, signum: int,
+                              ignore_sigint: bool = False) -> Path:
+    """Run, signal at ``when``, check the interrupted run, resume it; returns the run directory."""
+    out = tmp_path / "interrupted"
+    code, stderr, seconds = signalled_child("run", config, "--out", str(out), *settings, when=when, signum=signum,
+                                            ignore_sigint=ignore_sigint)
+    assert code == EXIT_INTERRUPTED, stderr
+    assert seconds < PROMPT_S and "Traceback" not in stderr
+    info = json.loads((out / "run.json").read_text(encoding="utf-8"))
+    assert info["status"] == "interrupted" and info["partial"] is True
+    rows = [json.dumps(row) for row in (info.get("history") or [])]
+    assert not any("NonIpopt_Exception_Thrown" in row for row in rows)
+    resumed = optim_child("run", "--resume", str(out), "--quiet")
+    assert resumed.returncode == 0, resumed.stderr
+    assert json.loads((out / "run.json").read_text(encoding="utf-8"))["status"] == "completed"
+    return out
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_nlp_interrupted_mid_sweep_resumes_to_the_uninterrupted_front(tmp_path, signum):
+    reference = tmp_path / "reference"
+    assert optim_child("run", NLP, "--out", str(reference), "--quiet", *SHORT_NLP).returncode == 0
+    out = _interrupted_then_resumed(tmp_path, NLP, SHORT_NLP, "ε level 1/", signum)
+    assert (out / "pareto.csv").read_bytes() == (reference / "pareto.csv").read_bytes()
+    # the interrupted solve was solved again on resume, not kept as a failure
+    assert "NonIpopt_Exception_Thrown" not in (out / "history.csv").read_text(encoding="utf-8")
+    assert _same_but_times(reference / "history.csv", out / "history.csv")
+
+
+def _same_but_times(a: Path, b: Path) -> bool:
+    """The two CSVs agree in every column but the measured times."""
+    import pandas as pd
+
+    left, right = pd.read_csv(a), pd.read_csv(b)
+    columns = [c for c in left.columns if c != "time_s"]
+    return list(left.columns) == list(right.columns) and left[columns].equals(right[columns])
+
+
+@pytest.mark.slow
+def test_hybrid_interrupted_while_polishing_resumes_to_the_uninterrupted_front(tmp_path):
+    reference = tmp_path / "reference"
+    assert optim_child("run", HYBRID, "--out", str(reference), "--quiet", *SHORT_HYBRID).returncode == 0
+    out = _interrupted_then_resumed(tmp_path, HYBRID, SHORT_HYBRID, "polish 2/", signal.SIGINT)
+    assert (out / "pareto.csv").read_bytes() == (reference / "pareto.csv").read_bytes()
+    assert _same_but_times(reference / "polish.csv", out / "polish.csv")
+
+
+def test_sigint_is_honoured_when_it_arrives_ignored(tmp_path, uninterrupted):
+    """A run started with SIGINT ignored (a background job of a script) still stops on it, and resumes exactly."""
+    out = _interrupted_then_resumed(tmp_path, QTT_CONFIG, [*SHORT_RUN, "--set", "output.progress_every=1"],
+                                    "gen   12", signal.SIGINT, ignore_sigint=True)
+    for name in ("pareto.csv", "history.csv"):
+        assert (out / name).read_bytes() == (uninterrupted / name).read_bytes(), name
+
+
+def test_an_interrupted_ipopt_solve_is_not_logged_or_checkpointed(tmp_path):
+    """In-process: SIGINT while IPOPT iterates. CasADi swallows the KeyboardInterrupt; the solver still stops,
+    and the solve is neither in the step log nor in the checkpoint."""
+    problem = assemble(NLP).problem
+    cache = SubproblemCache(problem, NLPSettings(name="nlp", max_iter=3000, tol=1e-14), verbose=False)
+    subproblem = cache[0]  # built before the signal, so that it arrives inside IPOPT
+    free = np.full(len(subproblem.others), np.inf)
+    x0 = 0.5 * (problem.xl + problem.xu)
+    steps = StepLog(Checkpoint(tmp_path / CHECKPOINT), "nlp", cache)
+    timer = threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT))
+    with interrupts.handling():
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            subproblem_seconds = [steps.solve(0, x0, free).seconds for _ in range(100)]  # until the signal
+        timer.join()
+    assert "subproblem_seconds" not in locals()
+    assert all(step.status != "NonIpopt_Exception_Thrown" for step in steps.steps)
+    assert len(Checkpoint(tmp_path / CHECKPOINT).get("nlp", [])) == len(steps.steps)
+    assert interrupts.requested() is None  # cleared on leaving the block
