@@ -1,20 +1,30 @@
 """Checkpoints of a running solver, so that a killed run can be resumed exactly.
 
-One file per run directory, ``checkpoint.pkl``: a dict of solver states written atomically
-(temporary name, rename) whenever a solver saves, removed when the run completes. It is a pickle
-of the run's own objects (pymoo's algorithm with its random state, the NLP's solved steps): load
-only checkpoints this tool wrote.
+One file per run directory, ``checkpoint.pkl``, written atomically (temporary name, rename)
+whenever a solver saves, removed when the run completes. Its layout (:data:`MAGIC`)::
 
-The file also records the versions of Python, the project and the libraries that decide the
-numbers (:data:`RECORDED`), outside the pickled states so that they can be read even where the
-states cannot: a run resumed under other versions would not end with the front of the
-uninterrupted run, so ``run --resume`` refuses it unless ``--force`` (:meth:`Checkpoint.version_difference`).
-A checkpoint written before the versions were recorded (a plain dict of states) still loads; its
-versions are unknown.
+    optim checkpoint 3
+    {"versions": {...}, "states_sha256": "..."}      one line of JSON
+    <pickle of the solver states>
+
+The states are a pickle of the run's own objects (pymoo's algorithm with its random state, the
+NLP's solved steps), and unpickling runs code: only checkpoints this tool wrote may be loaded
+(README, "What runs code"). The header records the SHA-256 of the pickle, and nothing is unpickled
+unless it matches, so a truncated, garbled or edited file is refused in one line instead of being
+loaded. (A hash beside the data catches corruption and edits, not a deliberate forger who rewrites
+both: a checkpoint from someone else is as trustworthy as a script from them.)
+
+The header also records the versions of Python, the project and the libraries that decide the
+numbers (:data:`RECORDED`), readable without unpickling anything: a run resumed under other
+versions would not end with the front of the uninterrupted run, so ``run --resume`` refuses it
+unless ``--force`` (:meth:`Checkpoint.version_difference`). Checkpoints of earlier versions of
+the project (a bare pickle, no hash) are refused: they cannot be checked before they are loaded.
 """
 
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 import pickle
 import platform
@@ -26,9 +36,8 @@ from optim.atomic import atomic_write_bytes
 from optim.errors import InputError
 
 CHECKPOINT = "checkpoint.pkl"
-#: what the file holds since it records versions: {FORMAT_KEY: FORMAT, "versions": {…}, "states": pickled states}
-FORMAT_KEY = "optim_checkpoint_format"
-FORMAT = 2
+#: the first line of a checkpoint file (format 3: a JSON header line, then the pickled states)
+MAGIC = b"optim checkpoint 3\n"
 #: the distribution whose version is the project's own
 DISTRIBUTION = "radiotelescope-optim"
 #: what a checkpoint records and a resume compares: Python, the project, the libraries the numbers come from
@@ -62,13 +71,41 @@ def _listed(items: list[str]) -> str:
     return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
 
+def encode(versions: dict[str, str], states: bytes) -> bytes:
+    """The bytes of a checkpoint file holding the pickled ``states`` (see the module docstring)."""
+    header = {"versions": versions, "states_sha256": hashlib.sha256(states).hexdigest()}
+    return MAGIC + json.dumps(header, sort_keys=True).encode() + b"\n" + states
+
+
+def decode(data: bytes) -> tuple[dict[str, Any], bytes]:
+    """(header, pickled states) of a checkpoint file's bytes; ValueError saying what is wrong.
+
+    The states are returned only if their SHA-256 is the one the header records.
+    """
+    if not data.startswith(MAGIC):
+        if data[:1] == b"\x80":  # a pickle: the checkpoints of earlier versions
+            raise ValueError("it was written by an earlier version of optim, whose checkpoints record no hash, "
+                             "and a checkpoint that cannot be checked is not loaded")
+        raise ValueError("it is not a checkpoint written by optim (empty, truncated or another file)")
+    line, newline, states = data[len(MAGIC):].partition(b"\n")
+    try:
+        header = json.loads(line) if newline else None
+    except (UnicodeDecodeError, json.JSONDecodeError):
+        header = None
+    if not isinstance(header, dict) or not isinstance(header.get("versions"), dict):
+        raise ValueError("its header is damaged (truncated or edited)")
+    if hashlib.sha256(states).hexdigest() != header.get("states_sha256"):
+        raise ValueError("its content does not match the SHA-256 its header records (truncated or edited)")
+    return header, states
+
+
 class Checkpoint:
     """The solver states of one run directory (empty when there is none yet).
 
     ``versions`` is what the file records (:func:`library_versions` of the process that wrote it),
-    None when there is no file or it was written before versions were recorded; ``exists`` says
-    whether there was a file. The states are unpickled when a solver first asks for them, after
-    the versions have been compared.
+    None when there is no file; ``exists`` says whether there was a file. The file is checked
+    against its recorded hash when it is opened; the states are unpickled when a solver first asks
+    for them, after the versions have been compared.
     """
 
     def __init__(self, path: Path | None) -> None:
@@ -80,29 +117,22 @@ class Checkpoint:
         self._current: dict[str, str] | None = None
         if self.path is not None and self.path.is_file():
             try:
-                with self.path.open("rb") as handle:
-                    raw = pickle.load(handle)  # noqa: S301 - the run's own file, see the module docstring
-            except Exception as exc:  # noqa: BLE001 - any unreadable file is the same bad input
-                raise InputError(self._unreadable(exc)) from None
+                header, self._states = decode(self.path.read_bytes())
+            except ValueError as exc:
+                raise InputError(f"{self.path}: refused: {exc}; start the run again") from None
             self.exists = True
-            if isinstance(raw, dict) and raw.get(FORMAT_KEY) == FORMAT:
-                self.versions = {str(k): str(v) for k, v in dict(raw["versions"]).items()}
-                self._data, self._states = None, raw["states"]
-            else:  # written before checkpoints recorded versions: the dict of states itself
-                self._data = raw
-
-    def _unreadable(self, exc: Exception) -> str:
-        return (f"{self.path}: the checkpoint cannot be read here ({type(exc).__name__}: "
-                f"{str(exc).splitlines()[0] if str(exc) else ''}); start the run again")
+            self.versions = {str(k): str(v) for k, v in header["versions"].items()}
+            self._data = None
 
     @property
     def data(self) -> dict[str, Any]:
         """The solver states by key (unpickled on first use)."""
         if self._data is None:
             try:
-                self._data = pickle.loads(self._states or b"")  # noqa: S301 - the run's own file
+                self._data = pickle.loads(self._states or b"")  # noqa: S301 - hash-checked, see the module docstring
             except Exception as exc:  # noqa: BLE001 - e.g. a library too old for the pickled objects (--force)
-                raise InputError(self._unreadable(exc)) from None
+                raise InputError(f"{self.path}: the checkpoint cannot be read here ({type(exc).__name__}: "
+                                 f"{str(exc).splitlines()[0] if str(exc) else ''}); start the run again") from None
             self._states = None
         return self._data
 
@@ -124,9 +154,8 @@ class Checkpoint:
             return
         if self._current is None:
             self._current = library_versions()
-        content = {FORMAT_KEY: FORMAT, "versions": self._current,
-                   "states": pickle.dumps(self.data, protocol=pickle.HIGHEST_PROTOCOL)}
-        atomic_write_bytes(self.path, pickle.dumps(content, protocol=pickle.HIGHEST_PROTOCOL))
+        states = pickle.dumps(self.data, protocol=pickle.HIGHEST_PROTOCOL)
+        atomic_write_bytes(self.path, encode(self._current, states))
         inject_fault("after_checkpoint")
 
     def remove(self) -> None:
@@ -141,11 +170,8 @@ class Checkpoint:
         e.g. ``the checkpoint was written with pymoo 0.6.1, this is pymoo 0.6.2; a resumed run
         would not be the uninterrupted one``.
         """
-        if not self.exists:
+        if not self.exists or self.versions is None:
             return None
-        if self.versions is None:
-            return ("the checkpoint records no library versions (it was written before checkpoints recorded "
-                    "them), so they are unknown; a resumed run may not be the uninterrupted one")
         now = library_versions()
         differ = [name for name in RECORDED if self.versions.get(name) != now[name]]
         if not differ:

@@ -7,7 +7,9 @@ it (or with ``status: interrupted``) is recognisably incomplete.
 
 from __future__ import annotations
 
+import hashlib
 import json
+import re
 import subprocess
 import sys
 import time
@@ -55,6 +57,36 @@ def new_run_directory(root: Path, name: str, explicit: Path | None = None) -> Pa
         except FileExistsError:
             k += 1
             candidate = base / f"{stamp}-{k}"
+
+
+#: config.yaml's first line: the SHA-256 of the rest, so that ``--resume`` can tell an edited config
+CONFIG_HEADER = "# optim run config; sha256 of the lines below: {digest} (--resume refuses an edited file)\n"
+_CONFIG_HEADER_PATTERN = re.compile(r"# optim run config; sha256 of the lines below: ([0-9a-f]{64})\b.*\n")
+
+
+def config_file_text(resolved: str) -> str:
+    """config.yaml's content: the resolved config under a header recording its SHA-256 (:data:`CONFIG_HEADER`)."""
+    return CONFIG_HEADER.format(digest=hashlib.sha256(resolved.encode()).hexdigest()) + resolved
+
+
+def check_config_unedited(run_dir: Path) -> None:
+    """Refuse (InputError) a run directory whose config.yaml is not the one its run started with.
+
+    A resumed run continues the solver state of the settings it started with; under edited settings
+    it would be neither the old run nor a new one, so the edit is refused and the message says how
+    to run the edited settings as a new run.
+    """
+    path = Path(run_dir) / CONFIG_YAML
+    text = path.read_text(encoding="utf-8")
+    match = _CONFIG_HEADER_PATTERN.match(text)
+    new_run = f"to run the edited settings, start a new run from a copy: optim run {path}"
+    if match is None:
+        raise InputError(f"--resume {run_dir}: {CONFIG_YAML} has no recorded sha256 in its first line (edited, or "
+                         f"written by an earlier version of optim), so it cannot be checked; {new_run}")
+    body = text[match.end():]
+    if hashlib.sha256(body.encode()).hexdigest() != match.group(1):
+        raise InputError(f"--resume {run_dir}: {CONFIG_YAML} was edited after the run started (it no longer "
+                         f"matches the sha256 recorded in its first line); {new_run}")
 
 
 def constraint_column(name: str) -> str:
@@ -109,7 +141,7 @@ def write_run(
     io_start = time.perf_counter()
     from optim.checkpoint import inject_fault
 
-    atomic_write_text(run_dir / CONFIG_YAML, resolved_config_yaml)
+    atomic_write_text(run_dir / CONFIG_YAML, config_file_text(resolved_config_yaml))
     atomic_write_text(run_dir / PARETO_CSV, pareto_frame(problem, result).to_csv(index=False))
     inject_fault("between_result_files")
     history = pd.DataFrame(result.history)

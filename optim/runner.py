@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import sys
 import time
 from collections.abc import Callable
@@ -10,9 +11,31 @@ from pathlib import Path
 from optim.assembly import Assembled
 from optim.checkpoint import CHECKPOINT, Checkpoint
 from optim.errors import InputError
-from optim.results import CONFIG_YAML, atomic_write_text, new_run_directory, write_run
+from optim.os_errors import RunStopped, describe_os_error
+from optim.results import (
+    CONFIG_YAML,
+    atomic_write_text,
+    check_config_unedited,
+    config_file_text,
+    new_run_directory,
+    write_run,
+)
 from optim.solvers import solve
 from optim.solvers.base import ProgressCallback, Result
+
+
+@functools.cache
+def _config_dumper():
+    import yaml
+
+    from optim.config import ConfigLoader
+
+    class Dumper(yaml.SafeDumper):
+        """PyYAML's safe dumper resolving plain scalars as the config loader does: a string the loader would
+        read as a number (``"1e5"``) is written quoted, so config.yaml reads back to the same values."""
+
+    Dumper.yaml_implicit_resolvers = {key: list(value) for key, value in ConfigLoader.yaml_implicit_resolvers.items()}
+    return Dumper
 
 
 def resolved_config_yaml(loaded: Assembled, problem) -> str:
@@ -26,7 +49,7 @@ def resolved_config_yaml(loaded: Assembled, problem) -> str:
     data["problem"]["constraints"] = {
         c.name: c.name in problem.constraint_names for c in problem.all_constraints
     }
-    return yaml.safe_dump(data, sort_keys=False, default_flow_style=None, allow_unicode=True)
+    return yaml.dump(data, Dumper=_config_dumper(), sort_keys=False, default_flow_style=None, allow_unicode=True)
 
 
 def execute_run(
@@ -54,9 +77,10 @@ def execute_run(
     extra = None
     if resume is None:
         run_dir = new_run_directory(Path(loaded.config.output.root), loaded.run_name, out)
-        atomic_write_text(run_dir / CONFIG_YAML, resolved)
+        atomic_write_text(run_dir / CONFIG_YAML, config_file_text(resolved))
     else:
         run_dir = Path(resume)
+        check_config_unedited(run_dir)
     checkpoint = Checkpoint(run_dir / CHECKPOINT)
     if resume is not None:
         difference = checkpoint.version_difference()
@@ -68,11 +92,24 @@ def execute_run(
     if announce is not None:
         announce(run_dir)
     settings = loaded.config.algorithm
-    result = solve(problem, settings, progress, verbose=verbose, checkpoint=checkpoint)
-    info = write_run(run_dir, problem, result, resolved, settings.seed, started, extra)
+    try:
+        result = solve(problem, settings, progress, verbose=verbose, checkpoint=checkpoint)
+        info = write_run(run_dir, problem, result, resolved, settings.seed, started, extra)
+    except OSError as exc:  # a full disk, a directory made read-only: stop, saying what is kept
+        raise RunStopped(_stopped_message(exc, run_dir)) from exc
     if not result.partial:
         checkpoint.remove()
     return run_dir, result, info
+
+
+def _stopped_message(exc: OSError, run_dir: Path) -> str:
+    """The one line of a run stopped by an OS error: the cause, then what the run directory keeps."""
+    if (run_dir / CHECKPOINT).is_file():
+        kept = (f"the run stopped; {run_dir / CHECKPOINT} keeps its last saved state: once the cause is mended, "
+                f"`optim run --resume {run_dir}` continues it")
+    else:
+        kept = f"the run stopped before it saved a state; `optim run {run_dir / CONFIG_YAML}` starts it again"
+    return f"{describe_os_error(exc)}; {kept}"
 
 
 def runnable_problem(loaded: Assembled):

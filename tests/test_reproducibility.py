@@ -4,7 +4,7 @@
   extra's) is pinned there exactly, and .ci/run installs with it;
 - a checkpoint records the versions of Python, optim and the libraries the numbers come from;
 - ``run --resume`` under other versions (here: the recorded pymoo version tampered with, as after
-  an upgrade) or from a checkpoint that records none is refused with one line, exit code 2;
+  an upgrade) is refused with one line, exit code 2;
   ``--force`` resumes anyway, with a one-line warning, and ends with the uninterrupted front;
 - the packaging metadata: SPDX licence and its file, py.typed, the extras README names.
 """
@@ -27,7 +27,7 @@ from packaging.requirements import Requirement
 from packaging.utils import canonicalize_name
 from packaging.version import Version
 
-from optim.checkpoint import CHECKPOINT, FORMAT_KEY, RECORDED, Checkpoint, library_versions
+from optim.checkpoint import CHECKPOINT, RECORDED, Checkpoint, decode, encode, library_versions
 from optim.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -118,30 +118,30 @@ def killed(tmp_path, killed_once) -> Path:
     return out
 
 
-def raw_checkpoint(run_dir: Path) -> dict:
-    with (run_dir / CHECKPOINT).open("rb") as handle:
-        return pickle.load(handle)
+def raw_checkpoint(run_dir: Path) -> tuple[dict, bytes]:
+    """(header, pickled states) of a run's checkpoint, checked against its recorded hash."""
+    return decode((run_dir / CHECKPOINT).read_bytes())
 
 
-def write_raw_checkpoint(run_dir: Path, content: dict) -> None:
-    (run_dir / CHECKPOINT).write_bytes(pickle.dumps(content, protocol=pickle.HIGHEST_PROTOCOL))
+def write_raw_checkpoint(run_dir: Path, versions: dict, states: bytes) -> None:
+    """A checkpoint as a process with ``versions`` would have written it (its hash recorded)."""
+    (run_dir / CHECKPOINT).write_bytes(encode(versions, states))
 
 
 def test_a_checkpoint_records_the_versions(killed_once):
-    raw = raw_checkpoint(killed_once)
-    assert set(raw["versions"]) == set(RECORDED) == {"python", "optim", "numpy", "scipy", "pymoo", "casadi",
+    header, _ = raw_checkpoint(killed_once)
+    assert set(header["versions"]) == set(RECORDED) == {"python", "optim", "numpy", "scipy", "pymoo", "casadi",
                                                      "moocore", "pydantic"}
-    assert raw["versions"] == library_versions()
-    assert raw["versions"]["pymoo"] == pymoo.__version__
+    assert header["versions"] == library_versions()
+    assert header["versions"]["pymoo"] == pymoo.__version__
     checkpoint = Checkpoint(killed_once / CHECKPOINT)
     assert checkpoint.versions == library_versions() and checkpoint.version_difference() is None
     assert checkpoint.resumed  # the solver's state is there beside the versions
 
 
 def test_resume_under_another_pymoo_is_refused_and_force_resumes(killed, uninterrupted, capsys):
-    raw = raw_checkpoint(killed)
-    raw["versions"]["pymoo"] = OTHER_PYMOO
-    write_raw_checkpoint(killed, raw)
+    header, states = raw_checkpoint(killed)
+    write_raw_checkpoint(killed, {**header["versions"], "pymoo": OTHER_PYMOO}, states)
     before = (killed / CHECKPOINT).read_bytes()
 
     difference = (f"the checkpoint was written with pymoo {OTHER_PYMOO}, this is pymoo {pymoo.__version__}; "
@@ -161,28 +161,26 @@ def test_resume_under_another_pymoo_is_refused_and_force_resumes(killed, uninter
     assert info["versions"]["pymoo"] == pymoo.__version__ and "pydantic" in info["versions"]
 
 
-def test_a_checkpoint_without_versions_is_refused_as_unknown(killed, uninterrupted, capsys):
-    """A checkpoint written before versions were recorded: the plain dict of solver states."""
-    raw = raw_checkpoint(killed)
-    write_raw_checkpoint(killed, pickle.loads(raw["states"]))
-    assert FORMAT_KEY not in raw_checkpoint(killed)
-    assert cli_error(capsys, ["run", "--resume", str(killed)]) == (
-        f"--resume {killed}: the checkpoint records no library versions (it was written before checkpoints "
-        "recorded them), so they are unknown; a resumed run may not be the uninterrupted one "
-        "(--force resumes anyway)")
-    assert main(["run", "--resume", str(killed), "--quiet", "--force"]) == 0
-    assert capsys.readouterr().err.startswith(f"warning: --resume {killed}: the checkpoint records no library")
-    assert (killed / "pareto.csv").read_bytes() == (uninterrupted / "pareto.csv").read_bytes()
-    assert json.loads((killed / "run.json").read_text(encoding="utf-8"))["resumed_from_versions"] is None
+def test_a_checkpoint_of_an_earlier_version_is_refused_unread(killed, capsys):
+    """Before format 3 a checkpoint was a bare pickle with no hash: it cannot be checked, so it is not loaded,
+    --force or not (a pickle runs code when loaded)."""
+    _, states = raw_checkpoint(killed)
+    (killed / CHECKPOINT).write_bytes(pickle.dumps({"optim_checkpoint_format": 2, "versions": library_versions(),
+                                                    "states": states}, protocol=pickle.HIGHEST_PROTOCOL))
+    refused = (f"{killed / CHECKPOINT}: refused: it was written by an earlier version of optim, whose checkpoints "
+               "record no hash, and a checkpoint that cannot be checked is not loaded; start the run again")
+    assert cli_error(capsys, ["run", "--resume", str(killed)]) == refused
+    assert cli_error(capsys, ["run", "--resume", str(killed), "--force"]) == refused
+    assert not (killed / "run.json").exists()
 
 
 def test_every_differing_version_is_named(tmp_path):
     path = tmp_path / CHECKPOINT
     Checkpoint(path).put("state", [1, 2, 3])
-    raw = pickle.loads(path.read_bytes())
-    raw["versions"].update(numpy="1.0.0", pymoo=OTHER_PYMOO)
-    del raw["versions"]["moocore"]
-    path.write_bytes(pickle.dumps(raw))
+    header, states = decode(path.read_bytes())
+    versions = {**header["versions"], "numpy": "1.0.0", "pymoo": OTHER_PYMOO}
+    del versions["moocore"]
+    path.write_bytes(encode(versions, states))
     now = library_versions()
     checkpoint = Checkpoint(path)
     assert checkpoint.version_difference() == (
