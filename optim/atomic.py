@@ -1,13 +1,20 @@
 """Writing files so that no reader ever sees half of one: a temporary name beside the target, then
 an atomic rename (``os.replace``). A killed process leaves the old file or the new one, never a mix.
+
+A process killed between creating its temporary file and the rename leaves that file behind:
+``.<target>.<pid>.<random>.tmp<suffix>``. The name carries the writer's process id, so the next
+atomic write in the same directory removes the temporary files of writers that no longer run
+(:func:`remove_orphans`) and never one that another live process is still writing.
 """
 
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import math
 import os
+import re
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
@@ -21,6 +28,33 @@ def default_file_mode() -> int:
     return 0o666 & ~umask
 
 
+#: the temporary files of :func:`atomic_path`: ``.<target>.<pid>.<mkstemp's 8 characters>.tmp<suffix>``
+_TEMPORARY = re.compile(r"^\..+\.(\d+)\.[A-Za-z0-9_]{8}\.tmp(\.[^.]*)?$")
+
+
+def _running(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's live process
+        return True
+    return True
+
+
+def remove_orphans(directory: Path) -> None:
+    """Remove the temporary files that writers which no longer run left in ``directory``."""
+    try:
+        names = os.listdir(directory)
+    except OSError:
+        return
+    for name in names:
+        match = _TEMPORARY.match(name)
+        if match is not None and int(match.group(1)) != os.getpid() and not _running(int(match.group(1))):
+            with contextlib.suppress(OSError):
+                os.unlink(os.path.join(directory, name))
+
+
 @contextlib.contextmanager
 def atomic_path(path: Path) -> Iterator[Path]:
     """A temporary path beside ``path``, renamed onto it when the block completes (removed if it fails).
@@ -29,13 +63,24 @@ def atomic_path(path: Path) -> Iterator[Path]:
     ``savefig``) write the right one.
     """
     path = Path(path)
-    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f".tmp{path.suffix}", dir=path.parent)
+    if path.is_dir():
+        raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), str(path))
+    remove_orphans(path.parent)
+    try:
+        fd, name = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=f".tmp{path.suffix}",
+                                    dir=path.parent)
+    except OSError as exc:  # name the file the user asked for, not the temporary one
+        raise type(exc)(exc.errno, exc.strerror, str(path)) from None
     os.close(fd)
     tmp = Path(name)
     try:
         os.chmod(tmp, default_file_mode())
         yield tmp
         os.replace(tmp, path)
+    except OSError as exc:
+        if exc.filename is None or os.fsdecode(exc.filename) == str(tmp):
+            raise type(exc)(exc.errno, exc.strerror, str(path)) from None
+        raise
     finally:
         tmp.unlink(missing_ok=True)
 

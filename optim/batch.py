@@ -12,6 +12,7 @@ import hashlib
 import os
 import shutil
 import subprocess
+import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
@@ -20,7 +21,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 
-from optim.atomic import atomic_path
+from optim.atomic import atomic_path, atomic_write_text
 
 
 def default_threads() -> int:
@@ -42,7 +43,8 @@ def compiled(function: ca.Function) -> ca.Function:
     The SX virtual machine evaluates a QTT design-pose in about 8 µs; the same graph as C takes
     about 3 µs (benchmarks: ``optim bench``). The shared library is cached by a hash of the
     function's serialisation, so generations, runs and sweep cases reuse it; it is built with
-    ``-ffp-contract=off`` so that it computes the very operations the virtual machine does.
+    ``-ffp-contract=off`` so that it computes the very operations the virtual machine does, and
+    loaded only while it hashes to the digest recorded beside it (:func:`_cached_intact`).
     ``OPTIM_JIT=0`` (or no C compiler) falls back to the virtual machine.
     """
     if os.environ.get("OPTIM_JIT", "1") == "0":
@@ -54,7 +56,7 @@ def compiled(function: ca.Function) -> ca.Function:
         key = hashlib.sha256(function.serialize().encode()).hexdigest()[:20]
         name = f"{function.name()}_{key}"
         library = jit_cache_dir() / f"{name}.so"
-        if not library.exists():
+        if not _cached_intact(library):
             library.parent.mkdir(parents=True, exist_ok=True)
             with tempfile.TemporaryDirectory() as work:
                 source = Path(work) / f"{name}.c"
@@ -65,11 +67,37 @@ def compiled(function: ca.Function) -> ca.Function:
                 target = Path(work) / f"{name}.so"
                 subprocess.run([compiler, "-O2", "-ffp-contract=off", "-fPIC", "-shared", str(source), "-o",
                                 str(target), "-lm"], check=True, capture_output=True, timeout=300)
+                built = target.read_bytes()
                 with atomic_path(library) as tmp:  # concurrent sweep cases never load a half-written file
-                    shutil.copyfile(target, tmp)
+                    tmp.write_bytes(built)
+                atomic_write_text(_digest_path(library), hashlib.sha256(built).hexdigest() + "\n")
         return ca.external(name, str(library))
     except (OSError, RuntimeError, subprocess.SubprocessError):
         return function
+
+
+def _digest_path(library: Path) -> Path:
+    return library.with_name(library.name + ".sha256")
+
+
+def _cached_intact(library: Path) -> bool:
+    """Whether ``library`` is in the cache as it was built: its SHA-256 is the one recorded beside it.
+
+    Loading a damaged shared library (say, truncated by a full disk) kills the process with SIGBUS
+    and no message, and would on every later run; so a library is loaded only if it hashes to the
+    digest written after it was built. A missing digest means the library is being written by
+    another process or predates the digests: it is built again, silently. A mismatch is reported
+    in one line and the library rebuilt.
+    """
+    digest = _digest_path(library)
+    if not library.is_file() or not digest.is_file():
+        return False
+    recorded = digest.read_text(encoding="utf-8").strip()
+    if hashlib.sha256(library.read_bytes()).hexdigest() == recorded:
+        return True
+    print(f"note: {library}: the cached compiled model is damaged (its sha256 is not the one recorded beside it); "
+          "rebuilding it", file=sys.stderr, flush=True)
+    return False
 
 
 #: most columns evaluated by one mapped function (see :meth:`BatchFunction.__call__`)

@@ -1,8 +1,9 @@
 """Command line: ``python -m optim COMMAND …`` (also installed as ``optim``).
 
-Exit codes (docs/design.md §2): 0 done; 1 the run failed (no feasible design); 2 bad input, with a
-one-line message naming the file, the key path, the value and what was expected; 130 interrupted
-(what was found so far is written and marked partial).
+Exit codes (docs/design.md §2): 0 done; 1 the run failed (no feasible design, or an OS error such as a
+full disk stopped it: the message says what was kept); 2 bad input, with a one-line message naming
+the file, the key path, the value and what was expected, or a path that cannot be read or written;
+130 interrupted by Ctrl-C or SIGTERM (what was found so far is written and marked partial).
 """
 
 from __future__ import annotations
@@ -10,7 +11,6 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import signal
 import sys
 import time
 from collections.abc import Sequence
@@ -18,9 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
+from optim import interrupts
 from optim.atomic import json_text
 from optim.cli_parser import build_parser
 from optim.errors import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED, InputError
+from optim.os_errors import RunStopped, describe_os_error
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -37,20 +39,31 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "sweep": cmd_sweep, "plot": cmd_plot, "bench": cmd_bench, "list": cmd_list,
                 "init": cmd_init, "describe": cmd_describe, "check": cmd_check}
     try:
-        return handlers[args.command](args)
+        with interrupts.handling():
+            return handlers[args.command](args)
     except InputError as exc:
         if args.debug:
             raise
         print(f"error: {exc.message}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
+    except RunStopped as exc:
+        if args.debug:
+            raise
+        print(f"error: {exc.message}", file=sys.stderr)
+        return EXIT_RUN_FAILED
     except BrokenPipeError:
         # the reader went away (`optim evaluate … | head -1`): not an error of ours
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return EXIT_OK
+    except OSError as exc:  # a path given or written that the system refuses (docs/design.md §2)
+        if args.debug:
+            raise
+        print(f"error: {describe_os_error(exc)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 def _load(args: argparse.Namespace, extra_overrides: Sequence[str] = ()):
@@ -108,12 +121,8 @@ def cmd_run(args: argparse.Namespace) -> int:
             print(f"{problem.name}: {problem.n_var} variables, {problem.n_obj} objectives, {problem.n_constr} "
                   f"constraints; solver {settings.name}, seed {settings.seed} → {run_dir}", file=sys.stderr, flush=True)
 
-    previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
-    try:
-        run_dir, result, info = execute_run(loaded, args.out, progress, args.verbose, started, announce, resume,
-                                            force=args.force)
-    finally:
-        signal.signal(signal.SIGTERM, previous)
+    run_dir, result, info = execute_run(loaded, args.out, progress, args.verbose, started, announce, resume,
+                                        force=args.force)
 
     print(f"{info['status']}: {result.message}")
     print(f"front: {len(result.X)} designs → {run_dir / 'pareto.csv'}")
@@ -127,10 +136,6 @@ def cmd_run(args: argparse.Namespace) -> int:
     if result.partial:
         return EXIT_INTERRUPTED
     return EXIT_OK if result.success else EXIT_RUN_FAILED
-
-
-def _raise_keyboard_interrupt(signum, frame):  # noqa: ARG001 - signal handler signature
-    raise KeyboardInterrupt
 
 
 # ------------------------------------------------------------------------------------------------
