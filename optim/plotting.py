@@ -1,7 +1,9 @@
-"""Figures, drawn off-screen (matplotlib's Agg backend) and written atomically as PNG.
+"""Figures, drawn off-screen (matplotlib's Agg backend) and written atomically (PNG, SVG or PDF).
 
 Public helpers for a problem's own figures: :func:`pyplot` (matplotlib.pyplot on the Agg
-backend) and :func:`save_figure` (atomic write, then close); the generic figures of ``plot``.
+backend), :func:`save_figure` (atomic write, then close), :func:`legend_outside` (a legend that
+never covers data) and :func:`distinct_series` (series that coincide drawn once, with a combined
+label, so that none hides another); the generic figures of ``plot``.
 """
 
 from __future__ import annotations
@@ -25,14 +27,51 @@ def pyplot():
     return plt
 
 
-def save_figure(fig, path: Path, close: bool = True) -> None:
-    """Save ``fig`` to ``path`` through a temporary file and a rename (then close it)."""
+#: the formats a figure can be written in (``plot --format``); the suffix of the path chooses
+FIGURE_FORMATS = ("png", "svg", "pdf")
+#: one style per series, so that series of one colour (or printed in grey) stay apart
+LINE_STYLES = ("-", "--", "-.", ":", (0, (5, 1, 1, 1)), (0, (1, 2)))
+MARKERS = ("o", "s", "^", "v", "D", "x", "+", "*")
+
+
+def save_figure(fig, path: Path, close: bool = True, formats: Sequence[str] = ()) -> list[Path]:
+    """Save ``fig`` to ``path`` through a temporary file and a rename (then close it).
+
+    ``formats`` (from :data:`FIGURE_FORMATS`) writes the figure once per format, the suffix of
+    ``path`` replaced; by default, the format ``path`` names. Returns the paths written.
+    """
+    path = Path(path)
+    targets = [path.with_suffix(f".{f}") for f in formats] if formats else [path]
     try:
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=120, bbox_inches="tight")
+        for target in targets:
+            with atomic_path(target) as tmp:
+                fig.savefig(tmp, dpi=120, bbox_inches="tight")
     finally:
         if close:
             pyplot().close(fig)
+    return targets
+
+
+def legend_outside(ax, **kwargs) -> None:
+    """A legend to the right of ``ax``, outside the axes, so that it never covers data."""
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize="small", **kwargs)
+
+
+def distinct_series(ys: NDArray[np.float64], labels: Sequence[str], joiner: str = " = "
+                    ) -> list[tuple[NDArray[np.float64], str]]:
+    """The columns of ``ys`` with their labels, a column equal to an earlier one (to 1e-9 of the
+    largest value) merged into it with a combined label: ``leg 1 = leg 2``."""
+    ys = np.asarray(ys, dtype=float)
+    scale = max(float(np.nanmax(np.abs(ys))) if ys.size else 0.0, 1e-300)
+    groups: list[list[int]] = []
+    for k in range(ys.shape[1]):
+        for group in groups:
+            if np.allclose(ys[:, k], ys[:, group[0]], rtol=0.0, atol=1e-9 * scale, equal_nan=True):
+                group.append(k)
+                break
+        else:
+            groups.append([k])
+    return [(ys[:, group[0]], joiner.join(labels[k] for k in group)) for group in groups]
 
 
 def line_figure(
@@ -41,17 +80,23 @@ def line_figure(
 ) -> None:
     """One line per column of ``ys`` against ``x``."""
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    styles = ["-", "--", "-.", ":", "-", "--"]
-    for k in range(ys.shape[1]):
-        ax.plot(x, ys[:, k], styles[k % len(styles)], label=labels[k], linewidth=1.6)
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    _plot_series(ax, x, ys, labels)
     ax.axhline(0.0, color="0.6", linewidth=0.8)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(True, alpha=0.3)
-    ax.legend(ncol=3, fontsize="small")
+    legend_outside(ax)
     save_figure(fig, path)
+
+
+def _plot_series(ax, x: NDArray[np.float64], ys: NDArray[np.float64], labels: Sequence[str]) -> None:
+    """One line per distinct column of ``ys`` (coinciding ones merged), each its own colour, dash and marker."""
+    every = max(1, len(x) // 12)
+    for k, (y, label) in enumerate(distinct_series(ys, labels)):
+        ax.plot(x, y, linestyle=LINE_STYLES[k % len(LINE_STYLES)], marker=MARKERS[k % len(MARKERS)],
+                markevery=every, markersize=4, label=label, linewidth=1.6)
 
 
 def correlation_figure(path: Path, gammas: NDArray[np.float64], sigma: NDArray[np.float64], unit: str,
@@ -98,16 +143,14 @@ def leg_forces_comparison_figure(path: Path, elevations: NDArray[np.float64], fo
                                  names: Sequence[str]) -> None:
     """Leg forces against elevation of several platforms side by side, on one force scale (Fig 8)."""
     plt = pyplot()
-    fig, axes = plt.subplots(1, len(forces), figsize=(6 * len(forces), 4.5), sharey=True)
-    styles = ["-", "--", "-.", ":", "-", "--"]
+    fig, axes = plt.subplots(1, len(forces), figsize=(6.5 * len(forces), 4.5), sharey=True)
     for ax, f, name in zip(np.atleast_1d(axes), forces, names, strict=True):
-        for k in range(f.shape[1]):
-            ax.plot(elevations, f[:, k], styles[k], label=f"leg {k + 1}")
+        _plot_series(ax, elevations, f, [f"leg {k + 1}" for k in range(f.shape[1])])
         ax.axhline(0.0, color="0.6", linewidth=0.8)
         ax.set_title(f"{name}: {f.min():.1f} … {f.max():.1f} kN")
         ax.set_xlabel("elevation φ [deg]")
         ax.grid(True, alpha=0.3)
-        ax.legend(ncol=3, fontsize="small")
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=3, fontsize="small")
     np.atleast_1d(axes)[0].set_ylabel("leg force [kN] (+ compression)")
     save_figure(fig, path)
 
@@ -116,20 +159,35 @@ def leg_forces_comparison_figure(path: Path, elevations: NDArray[np.float64], fo
 # figures of runs (`optim plot`): builders return the Figure so that tests can inspect its series
 
 
-def pareto_figure(fronts: Sequence[tuple[str, NDArray[np.float64]]], names: Sequence[str], senses: Sequence[str]):
-    """Fronts overlaid: a scatter for two objectives, a pairwise scatter matrix for three or more."""
+def axis_label(name: str, sense: str, description: str | None = None, unit: str | None = None) -> str:
+    """An objective's axis label: its description and unit when known (``largest leg force [kN], min``),
+    else its column name, with the sense."""
+    if description:
+        return f"{description} [{unit}], {sense}" if unit and unit != "1" else f"{description}, {sense}"
+    return f"{name}, {sense}"
+
+
+def pareto_figure(fronts: Sequence[tuple[str, NDArray[np.float64]]], names: Sequence[str], senses: Sequence[str],
+                  labels: Sequence[str] | None = None):
+    """Fronts overlaid: a scatter for two objectives, a pairwise scatter matrix for three or more.
+
+    ``labels`` are the axes' labels (:func:`axis_label`); by default the column names with their senses.
+    The legend sits outside the axes. Each front has its own marker, so that coinciding fronts stay visible.
+    """
     plt = pyplot()
-    labels = [f"{n} ({'max' if s == 'max' else 'min'})" for n, s in zip(names, senses, strict=True)]
+    labels = list(labels) if labels is not None else [axis_label(n, s) for n, s in zip(names, senses, strict=True)]
     k = len(names)
     if k == 2:
-        fig, ax = plt.subplots(figsize=(6.5, 5))
-        for label, F in fronts:
+        fig, ax = plt.subplots(figsize=(7.5, 5))
+        for index, (label, F) in enumerate(fronts):
             order = np.argsort(F[:, 0])
-            ax.plot(F[order, 0], F[order, 1], "o-", markersize=3.5, linewidth=0.8, label=f"{label} ({len(F)})")
+            ax.plot(F[order, 0], F[order, 1], marker=MARKERS[index % len(MARKERS)],
+                    linestyle=LINE_STYLES[index % len(LINE_STYLES)], markersize=4, linewidth=0.8,
+                    markerfacecolor="none" if index % 2 else None, label=f"{label} ({len(F)})")
         ax.set_xlabel(labels[0])
         ax.set_ylabel(labels[1])
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize="small")
+        legend_outside(ax)
         ax.set_title("Pareto fronts")
         return fig
     fig, axes = plt.subplots(k, k, figsize=(2.6 * k, 2.6 * k))
@@ -141,10 +199,13 @@ def pareto_figure(fronts: Sequence[tuple[str, NDArray[np.float64]]], names: Sequ
                 ax.set_xticks([])
                 ax.set_yticks([])
                 continue
-            for label, F in fronts:
-                ax.scatter(F[:, j], F[:, i], s=6, label=label)
-    axes[0, 1].legend(fontsize="x-small")
-    fig.suptitle("Pareto fronts, pairwise")
+            for index, (label, F) in enumerate(fronts):
+                ax.scatter(F[:, j], F[:, i], s=8, marker=MARKERS[index % len(MARKERS)], label=f"{label} ({len(F)})")
+    handles, names_ = axes[0, 1].get_legend_handles_labels()
+    fig.legend(handles, names_, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=min(len(fronts), 4),
+               fontsize="small")
+    fig.suptitle("Pareto fronts, pairwise", y=1.06)
+    fig.tight_layout()
     return fig
 
 
@@ -169,15 +230,21 @@ def parallel_coordinates_figure(X: NDArray[np.float64], names: Sequence[str], lo
     return fig
 
 
-def convergence_figure(histories: Sequence[tuple[str, NDArray[np.float64], NDArray[np.float64]]]):
-    """Hypervolume per generation of each run (each normalised to its own reference point, see run.json)."""
+def convergence_figure(histories: Sequence[tuple[str, NDArray[np.float64], NDArray[np.float64]]],
+                       xlabel: str = "evaluations", normalisation: str = "one fixed box for every run"):
+    """Hypervolume against the budget (evaluations, or generations) of each run, on one normalisation.
+
+    ``normalisation`` says which (it is the figure's y label): the curves can be compared only when
+    every run was normalised alike (``problem.hypervolume_box``; ``plot`` checks it).
+    """
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6.5, 4.5))
-    for label, generation, hypervolume in histories:
-        ax.plot(generation, hypervolume, label=label)
-    ax.set_xlabel("generation")
-    ax.set_ylabel("hypervolume (normalised, per run)")
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    for index, (label, budget, hypervolume) in enumerate(histories):
+        ax.plot(budget, hypervolume, linestyle=LINE_STYLES[index % len(LINE_STYLES)], linewidth=1.6,
+                marker=MARKERS[index % len(MARKERS)], markevery=max(1, len(budget) // 10), markersize=4, label=label)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(f"hypervolume ({normalisation})")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small")
+    legend_outside(ax)
     ax.set_title("Convergence")
     return fig

@@ -234,9 +234,11 @@ def fig5_figure(path: Path, result, upper: int, limits: tuple[float, float], mod
 def cap_map_figure(path: Path, results, limits: tuple[float, float]) -> None:
     """Polar maps (radius Za, angle Az) of the tension margin min(t − t_min, t_max − t), one per mode.
 
-    Red cells fail (a cable below t_min or above t_max), blue ones hold.
+    Red cells fail (a cable below t_min or above t_max), blue ones hold; a panel where every pose holds
+    (or every one fails) is coloured over its own range, with its colour bar.
     """
-    from matplotlib.colors import TwoSlopeNorm
+    from matplotlib.colors import Normalize, TwoSlopeNorm
+    from matplotlib.ticker import ScalarFormatter
 
     from optim.plotting import pyplot, save_figure
 
@@ -258,14 +260,21 @@ def cap_map_figure(path: Path, results, limits: tuple[float, float]) -> None:
         step = azi[1] - azi[0] if len(azi) > 1 else 360.0
         a_edges = np.deg2rad(np.r_[azi - step / 2, azi[-1] + step / 2])
         low, high = float(margin.min()), float(margin.max())
-        norm = TwoSlopeNorm(vcenter=0.0, vmin=min(low, -1e-3 * max(abs(high), 1.0)),
-                            vmax=max(high, 1e-3 * max(abs(low), 1.0)))
-        image = ax.pcolormesh(a_edges, z_edges, grid, cmap="RdBu", norm=norm, shading="flat")
+        # red fails, blue holds; a panel of one kind spans its own range, so that a mode whose margins are
+        # all positive but close together (the optimised tilt evens them out) still shows where they vary
+        if low < 0.0 < high:
+            norm, cmap = TwoSlopeNorm(vcenter=0.0, vmin=low, vmax=high), "RdBu"
+        else:
+            spread = max(high - low, 1e-6 * max(abs(high), 1.0))
+            norm, cmap = Normalize(vmin=low, vmax=low + spread), "Blues" if low >= 0.0 else "Reds_r"
+        image = ax.pcolormesh(a_edges, z_edges, grid, cmap=cmap, norm=norm, shading="flat")
         failing = int(np.sum(margin < 0))
         ax.set_title(f"{mode}: {failing} of {len(za)} poses fail\nmargin {low:.1f} … {high:.1f} kN", fontsize="small")
         ax.set_rticks([20, 40, 60])
         ax.set_rlim(0, max(60.0, float(za.max())))
         ax.set_xlabel("angle: Az; radius: Za [deg]", fontsize="x-small")
-        fig.colorbar(image, ax=ax, shrink=0.7, pad=0.12, label="min(t − t_min, t_max − t) [kN]")
+        bar = fig.colorbar(image, ax=ax, shrink=0.7, pad=0.12, label="min(t − t_min, t_max − t) [kN]")
+        bar.formatter = ScalarFormatter(useOffset=False)  # the values themselves, not "−1e1 + 0.003"
+        bar.update_ticks()
     fig.suptitle(f"Tension margin over the feed cap (t_min = {limits[0]:g}, t_max = {limits[1]:g} kN; red fails)")
     save_figure(fig, path)
