@@ -26,15 +26,26 @@ from pydantic import (
 )
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
-from optim.errors import ConfigError
+from optim.errors import ConfigError, shown
 from optim.schema import Bool, Float, Int, StrictModel
+
+#: the most generations a run may ask for (history.csv has a row for each: 10⁷ rows are about a gigabyte)
+MAX_GENERATIONS = 10_000_000
+#: the most evaluations a run may ask for (the largest population for the most generations)
+MAX_EVALUATIONS = 1_000_000_000_000
+#: the largest population or offspring count (pymoo holds the population's variables, objectives and
+#: constraints, and the evaluation its operating points: 10⁵ designs × 33 poses is a few hundred MB; 10⁹
+#: designs would be 75 GiB)
+MAX_POPULATION = 100_000
+#: IPOPT's iteration limit is a 32-bit signed int: a larger one is refused by CasADi or wraps to nothing
+MAX_IPOPT_ITERATIONS = 2**31 - 1
 
 
 class Termination(StrictModel):
     """Stop after ``n_gen`` generations or ``n_eval`` evaluations (exactly one)."""
 
-    n_gen: Int | None = Field(default=None, ge=1)
-    n_eval: Int | None = Field(default=None, ge=1)
+    n_gen: Int | None = Field(default=None, ge=1, le=MAX_GENERATIONS)
+    n_eval: Int | None = Field(default=None, ge=1, le=MAX_EVALUATIONS)
 
     @model_validator(mode="after")
     def _exactly_one(self) -> Termination:
@@ -94,8 +105,9 @@ class Variation(StrictModel):
 class PopulationSize(StrictModel):
     """A population whose size is a free choice (not fixed by reference directions), and its offspring."""
 
-    pop_size: Int = Field(default=100, ge=MIN_POPULATION)
-    n_offsprings: Int | None = Field(default=None, ge=1, description="offspring per generation; null = pop_size")
+    pop_size: Int = Field(default=100, ge=MIN_POPULATION, le=MAX_POPULATION)
+    n_offsprings: Int | None = Field(default=None, ge=1, le=MAX_POPULATION,
+                                     description="offspring per generation; null = pop_size")
 
 
 class DuplicateElimination(StrictModel):
@@ -216,7 +228,7 @@ class NSGA3Settings(PopulationOptions):
     """
 
     name: Literal["nsga3"]
-    pop_size: Int | None = Field(default=None, ge=MIN_POPULATION,
+    pop_size: Int | None = Field(default=None, ge=MIN_POPULATION, le=MAX_POPULATION,
                                  description="null = one design per reference direction; at least their number")
     crossover: SBXCrossover = Field(default_factory=lambda: SBXCrossover(prob=1.0, eta=30.0))
     reference_directions: ReferenceDirections = Field(default_factory=_default_directions)
@@ -319,7 +331,7 @@ class IpoptSettings(StrictModel):
     """IPOPT (Wächter & Biegler 2006) through ``casadi.nlpsol``, with exact CasADi derivatives."""
 
     tol: Float = Field(default=1e-8, gt=0, description="IPOPT's convergence tolerance")
-    max_iter: Int = Field(default=500, ge=1)
+    max_iter: Int = Field(default=500, ge=1, le=MAX_IPOPT_ITERATIONS)
     feasibility_margin: Float = Field(
         default=1e-7, ge=0,
         description="each constraint g ≤ 0 is imposed as g ≤ −margin, so that IPOPT's solution is "
@@ -329,6 +341,16 @@ class IpoptSettings(StrictModel):
         default_factory=dict,
         description="further IPOPT options passed through, e.g. {hessian_approximation: limited-memory}",
     )
+
+    @model_validator(mode="after")
+    def _options_of_32_bits(self) -> IpoptSettings:
+        """IPOPT's integer options are 32-bit: CasADi wraps a larger one (2³¹ → −2³¹) or passes it unchecked."""
+        for name, value in self.options.items():
+            if isinstance(value, int) and not isinstance(value, bool) and not -MAX_IPOPT_ITERATIONS - 1 <= value <= \
+                    MAX_IPOPT_ITERATIONS:
+                raise field_error(("options", name), value, f"expected an integer from {-MAX_IPOPT_ITERATIONS - 1} to "
+                                                            f"{MAX_IPOPT_ITERATIONS} (IPOPT's integers are 32-bit)")
+        return self
 
 
 class NLPSettings(IpoptSettings):
@@ -418,7 +440,7 @@ def check_objectives(settings: Any, n_obj: int, where: object, keypath: str = "a
     ``<where>: <keypath>.<key>: got …, expected …``."""
     wrong = objective_mismatch(settings, n_obj)
     if wrong is not None:
-        raise ConfigError(f"{where}: {keypath}.{'.'.join(str(k) for k in wrong.keys)}: got {wrong.value!r}, "
+        raise ConfigError(f"{where}: {keypath}.{'.'.join(str(k) for k in wrong.keys)}: got {shown(wrong.value)}, "
                           f"expected {wrong.expected}")
 
 

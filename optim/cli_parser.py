@@ -6,10 +6,11 @@ Usage errors are one line and exit code 2 (:class:`OneLineErrorParser`), like ev
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
-from optim.errors import EXIT_BAD_INPUT
+from optim.errors import EXIT_BAD_INPUT, parse_number, shown
 
 DESCRIPTION = """\
 Design optimisation of radio-telescope mechanisms. A YAML config names a mechanism model, its
@@ -34,6 +35,27 @@ class OneLineErrorParser(argparse.ArgumentParser):
     def error(self, message: str):  # type: ignore[override]
         print(f"error: {self.prog}: {message} (see {self.prog} --help)", file=sys.stderr)
         sys.exit(EXIT_BAD_INPUT)
+
+
+def percentage(text: str) -> float:
+    """``--fail-if-worse PCT``: a finite percentage from 0 to 100 (NaN would turn the gate off, a negative one
+    flag equal fronts)."""
+    from optim.compare import MAX_PERCENT
+
+    number = parse_number(text)
+    if number is None or not 0.0 <= number <= MAX_PERCENT:
+        raise argparse.ArgumentTypeError(f"got {shown(text)}, expected a percentage from 0 to {MAX_PERCENT:g}")
+    return number
+
+
+def reference_point(text: str) -> str:
+    """``--reference V,V,…``: finite numbers separated by commas (returned as given; their count is checked
+    against the fronts' objectives once those are read)."""
+    values = [parse_number(part) for part in text.split(",")]
+    if not all(v is not None and math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"got {shown(text)}, expected finite numbers separated by commas, one per "
+                                         "objective")
+    return text
 
 
 class VersionAction(argparse.Action):
@@ -123,21 +145,27 @@ def build_parser() -> argparse.ArgumentParser:
                      help="objective columns to minimise (for CSVs without a run.json)")
     cmp.add_argument("--maximize", nargs="+", default=[], metavar="NAME",
                      help="objective columns to maximise (for CSVs without a run.json)")
-    cmp.add_argument("--reference", metavar="V,V,…", help="hypervolume reference point in the objectives' units")
+    cmp.add_argument("--reference", metavar="V,V,…", type=reference_point,
+                     help="hypervolume reference point in the objectives' units (finite numbers)")
     cmp.add_argument("--json", action="store_true", help="print the results as one JSON object")
     cmp.add_argument("--csv", type=Path, metavar="FILE", help="also write the per-front table as CSV")
     cmp.add_argument("--baseline", metavar="LABEL", help="front or group the others are judged against")
-    cmp.add_argument("--fail-if-worse", type=float, metavar="PCT",
-                     help="with --baseline: exit 1 if a front's (group median) hypervolume is more than PCT %% worse")
+    cmp.add_argument("--fail-if-worse", type=percentage, metavar="PCT",
+                     help="with --baseline: exit 1 if a front's (group median) hypervolume is more than PCT %% worse "
+                          "(0 to 100)")
     cmp.add_argument("--allow-partial", action="store_true",
                      help="compare runs that were interrupted or have no run.json")
     cmp.add_argument("--group-by", metavar="KEY",
                      help="split a sweep directory into groups by one override of its case names, e.g. pop_size")
 
     sw = sub.add_parser("sweep", help="a grid of overrides × seeds, one run directory per case, a summary table",
-                        description="Run every case of a sweep file (base config, grid or list of overrides, seeds); "
-                                    "a failing case is recorded and the others go on; running again skips finished "
-                                    "cases. Writes summary.csv.")
+                        description="Run every case of a sweep file (base config, grid or list of overrides, seeds). "
+                                    "Every case is validated before any runs (a bad one: one line, exit 2). A failing "
+                                    "case, or one whose worker process died, is recorded and the others go on. "
+                                    "Ctrl-C or SIGTERM stops the workers, writes summary.csv with the unfinished "
+                                    "cases marked and exits 130. Running again skips finished cases and resumes "
+                                    "unfinished ones from their checkpoints; a case directory holding anything else is "
+                                    "refused, never deleted. Writes summary.csv.")
     sw.add_argument("sweep_file", type=Path, metavar="SWEEP.yaml", help="e.g. configs/sweeps/qtt_seeds.yaml")
     sw.add_argument("--out", type=Path, metavar="DIR", help="sweep directory (default results/sweeps/<name>)")
     sw.add_argument("--executor", choices=["local", "dask"], default="local",

@@ -19,13 +19,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from optim import indicators
-from optim.errors import InputError
+from optim.errors import InputError, key_text, names_text, shown
 from optim.pareto import non_dominated_mask, sense_signs
 from optim.results import PARETO_CSV, UNREADABLE, read_run_info
 from optim.tables import numeric_columns, read_csv_table
 
 #: normalised hypervolume reference point: 10 % beyond the union's nadir
 REFERENCE_MARGIN = 1.1
+#: the largest allowed drop of a regression gate [%]: a hypervolume cannot fall by more
+MAX_PERCENT = 100.0
 
 
 @dataclass
@@ -113,7 +115,7 @@ def load_front(path: Path, group: str, senses: dict[str, str], allow_partial: bo
     objectives = [c for c in frame.columns if c in known]
     if not objectives:
         raise InputError(f"{csv}: no objective columns known; give their senses with --minimize/--maximize NAME "
-                         f"(columns: {', '.join(frame.columns)})")
+                         f"(columns: {names_text(frame.columns)})")
     F = numeric_columns(frame, objectives, str(csv), "objectives")
     return Front(label=label, group=group, source=csv, objectives=objectives,
                  senses=[known[o] for o in objectives], F=F)
@@ -140,8 +142,8 @@ def load_fronts(paths: list[Path], senses: dict[str, str], allow_partial: bool =
                 if group_by is not None:
                     values = dict(part.split("=", 1) for part in member.name.split("-") if "=" in part)
                     if group_by not in values:
-                        raise InputError(f"--group-by {group_by}: case '{member.name}' has no '{group_by}=' part "
-                                         f"(parts: {', '.join(values)})")
+                        raise InputError(f"--group-by {key_text(group_by)}: case '{key_text(member.name)}' has no "
+                                         f"'{key_text(group_by)}=' part (parts: {names_text(values)})")
                     group = f"{path.name}:{group_by}={values[group_by]}"
                 front = load_front(member, group, senses, allow_partial)
                 front.label = f"{path.name}/{member.name}"
@@ -153,17 +155,17 @@ def load_fronts(paths: list[Path], senses: dict[str, str], allow_partial: bool =
     columns = {o for f in fronts for o in f.objectives}
     for name in senses:
         if name not in columns:
-            raise InputError(f"--minimize/--maximize {name}: no such objective column in the fronts "
-                             f"(objectives: {', '.join(sorted(columns))})")
+            raise InputError(f"--minimize/--maximize {key_text(name)}: no such objective column in the fronts "
+                             f"(objectives: {names_text(sorted(columns))})")
     labels = [f.label for f in fronts]
     for label in labels:
         if labels.count(label) > 1:
-            raise InputError(f"compare: two fronts are both labelled '{label}'; give distinct paths")
+            raise InputError(f"compare: two fronts are both labelled '{key_text(label)}'; give distinct paths")
     first = fronts[0]
     for front in fronts[1:]:
         if sorted(front.objectives) != sorted(first.objectives):
-            raise InputError(f"{front.source}: objectives {front.objectives} differ from {first.source}'s "
-                             f"{first.objectives}; expected the same objectives in every front")
+            raise InputError(f"{front.source}: objectives {shown(front.objectives)} differ from {first.source}'s "
+                             f"{shown(first.objectives)}; expected the same objectives in every front")
         order = [front.objectives.index(o) for o in first.objectives]
         front.F, front.objectives = front.F[:, order], list(first.objectives)
         front.senses = [front.senses[k] for k in order]
@@ -181,7 +183,11 @@ def compare(fronts: list[Front], reference: NDArray[np.float64] | None = None) -
     if reference is None:
         ref_normalised = np.full(len(signs), REFERENCE_MARGIN)
     else:
-        ref_normalised = indicators.normalise(np.asarray(reference, float) * signs, ideal, nadir)
+        reference = np.asarray(reference, float)
+        if reference.shape != (len(signs),) or not np.all(np.isfinite(reference)):
+            raise InputError(f"reference point: got {shown(reference.tolist())}, expected {len(signs)} finite numbers "
+                             f"({names_text(fronts[0].objectives)})")
+        ref_normalised = indicators.normalise(reference * signs, ideal, nadir)
     union = np.vstack(normalised)
     union = union[non_dominated_mask(union)]
     result = Comparison(fronts=fronts, reference_point=(ideal + ref_normalised * (nadir - ideal)) * signs,
@@ -230,12 +236,14 @@ def hypervolume_of(result: Comparison, label: str) -> float:
     rows = [r for r in result.rows if r["label"] == label] or [r for r in result.rows if r["group"] == label]
     if not rows:
         known = sorted({str(r["label"]) for r in result.rows} | {str(r["group"]) for r in result.rows})
-        raise InputError(f"--baseline {label}: no such front or group; expected one of {', '.join(known)}")
+        raise InputError(f"--baseline {key_text(label)}: no such front or group; expected one of {names_text(known)}")
     return float(np.median([float(r["hypervolume"]) for r in rows]))
 
 
 def regressions(result: Comparison, baseline: str, percent: float) -> list[str]:
-    """Fronts or groups whose hypervolume is worse than the baseline's by more than ``percent`` %."""
+    """Fronts or groups whose hypervolume is worse than the baseline's by more than ``percent`` % (0 to 100)."""
+    if not 0.0 <= percent <= MAX_PERCENT:  # NaN too: a gate that compares with NaN never fails
+        raise InputError(f"allowed drop: got {shown(percent)} %, expected a percentage from 0 to {MAX_PERCENT:g}")
     reference = hypervolume_of(result, baseline)
     base_rows = {str(r["label"]) for r in result.rows if r["label"] == baseline or r["group"] == baseline}
     messages = []

@@ -11,22 +11,22 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-from optim.errors import InputError
+from optim.errors import InputError, key_text, number_expected, parse_number, shown
 
 
 def parse_design_argument(text: str) -> dict[str, float]:
-    """``NAME=VALUE,NAME=VALUE`` → dict (values must be numbers)."""
+    """``NAME=VALUE,NAME=VALUE`` → dict (values must be numbers in ASCII digits, :func:`optim.errors.parse_number`;
+    NaN or inf are left to :meth:`~optim.problem.Problem.check_design` to refuse)."""
     design: dict[str, float] = {}
     for item in filter(None, (part.strip() for part in text.split(","))):
         if "=" not in item:
-            raise InputError(f"--design: '{item}' is not NAME=VALUE")
+            raise InputError(f"--design: {shown(item)} is not NAME=VALUE")
         name, value = (s.strip() for s in item.split("=", 1))
-        try:
-            number = float(value)
-        except ValueError:
-            raise InputError(f"--design: {name}: got '{value}', expected a number") from None
+        number = parse_number(value)  # ASCII digits: float() would also take '2_700' or full-width digits
+        if number is None:
+            raise InputError(f"--design: {key_text(name)}: got {shown(value)}, expected {number_expected(value)}")
         if name in design:
-            raise InputError(f"--design: {name} is given twice")
+            raise InputError(f"--design: {key_text(name)} is given twice")
         design[name] = number
     if not design:
         raise InputError("--design: empty; expected NAME=VALUE,NAME=VALUE,…")

@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import difflib
 import math
-from collections.abc import Iterable
+import re
+import reprlib
+from collections.abc import Iterable, Iterator
 
 EXIT_OK = 0
 EXIT_RUN_FAILED = 1
@@ -40,28 +42,185 @@ class ProblemDefinitionError(InputError):
     """
 
 
+#: the most characters of a user's value a message shows (:func:`shown`); a longer one is cut, ending "..."
+SHOWN_CHARACTERS = 60
+#: the most characters of a user's key, name or argument a message shows as it is (:func:`key_text`)
+KEY_CHARACTERS = 80
+#: the most characters of a command-line argument named as the source of an error (``--set KEY=VALUE``, whose
+#: value may be a long path) shown as it is (:func:`key_text`)
+ARGUMENT_CHARACTERS = 300
+#: a word longer than this is close to none of the choices (:func:`did_you_mean` does not compare it)
+SUGGESTION_CHARACTERS = 100
+
+
+def shown(value: object, limit: int = SHOWN_CHARACTERS) -> str:
+    """A user's value as a message shows it: its ``repr``, escaped and at most ``limit`` characters.
+
+    Line breaks, escape sequences and other unprintable characters appear as ``\\n``, ``\\x1b`` … so
+    that the message stays one line and cannot move the terminal's cursor; a longer text is cut to
+    ``limit`` characters ending ``...``. The work is bounded too: only as much of the value is
+    rendered as the message can show, so a 10 MB string or a list that aliases itself a billion
+    times (a YAML alias bomb) costs no more than a short one.
+    """
+    text = _bounded_repr(value, limit + 1)
+    if not text.isprintable():
+        text = "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in text)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+class _Child:
+    """An item of a list or mapping, to be rendered in its place."""
+
+    __slots__ = ("value",)
+
+    def __init__(self, value: object) -> None:
+        self.value = value
+
+
+def _items(value: list | tuple | dict) -> Iterator[str | _Child]:
+    """The pieces of a list's, tuple's or mapping's repr, its items still to be rendered."""
+    opening, closing = {list: "[]", tuple: "()", dict: "{}"}[type(value)]
+    yield opening
+    if isinstance(value, dict):
+        for number, (key, item) in enumerate(value.items()):
+            yield from (", ", _Child(key), ": ", _Child(item)) if number else (_Child(key), ": ", _Child(item))
+    else:
+        for number, item in enumerate(value):
+            yield from (", ", _Child(item)) if number else (_Child(item),)
+        if isinstance(value, tuple) and len(value) == 1:
+            yield ","
+    yield closing
+
+
+def _leaf(value: object, budget: int) -> str:
+    """The repr of a value that is not a list, tuple or mapping, of about ``budget`` characters at most."""
+    if isinstance(value, str | bytes):
+        return repr(value[:budget])
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > _MOST_INT_BITS:
+        return f"<an integer of {math.floor(value.bit_length() * math.log10(2)) + 1} digits>"  # str() refuses it
+    if value is None or isinstance(value, int | float):
+        return repr(value)
+    return _OTHER.repr(value)
+
+
+#: ints longer than this are not written out (Python's str() refuses more than 4300 digits)
+_MOST_INT_BITS = 14_000
+#: any other value (a date, a set …): reprlib's own limits
+_OTHER = reprlib.Repr()
+_OTHER.maxother = 200
+
+
+def _bounded_repr(value: object, budget: int) -> str:
+    """``repr(value)`` up to about ``budget`` characters, rendered iteratively (any depth, cycles shown ``[...]``)."""
+    if type(value) not in (list, tuple, dict) or not value:
+        return _leaf(value, budget)
+    pieces: list[str] = []
+    size = 0
+    stack: list[tuple[Iterator[str | _Child], int]] = [(_items(value), id(value))]  # type: ignore[arg-type]
+    open_ids = {id(value)}
+    while stack and size <= budget:
+        items, ident = stack[-1]
+        piece = next(items, None)
+        if piece is None:
+            stack.pop()
+            open_ids.discard(ident)
+            continue
+        if isinstance(piece, _Child):
+            child = piece.value
+            if type(child) in (list, tuple, dict) and child:
+                if id(child) in open_ids:
+                    piece = {list: "[...]", tuple: "(...)", dict: "{...}"}[type(child)]
+                else:
+                    stack.append((_items(child), id(child)))  # type: ignore[arg-type]
+                    open_ids.add(id(child))
+                    continue
+            else:
+                piece = _leaf(child, budget - size)
+        pieces.append(piece)
+        size += len(piece)
+    return "".join(pieces)
+
+
+#: a number as this project reads one from a CSV or an argument: ASCII digits, an optional sign, decimal
+#: point and exponent; Python's float() also takes '2_700', Arabic-Indic or full-width digits, which a table
+#: of numbers should not silently contain
+NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+#: NaN and infinity as Python and pandas write them (any case), read as such to be refused as not finite
+NON_FINITE = re.compile(r"[+-]?(?:nan|inf|infinity)", re.IGNORECASE)
+#: what :data:`NUMBER` accepts, for messages
+NUMBER_FORM = "a number in ASCII digits, e.g. 2700, -0.5 or 2.7e3"
+
+
+def parse_number(text: str) -> float | None:
+    """``text`` as a float if it is one by :data:`NUMBER` (or NaN/inf, :data:`NON_FINITE`), else None.
+
+    Spaces and tabs around the number are allowed (a spreadsheet's ``1.5, 2.5``).
+    """
+    text = text.strip(" \t")
+    if not (NUMBER.fullmatch(text) or NON_FINITE.fullmatch(text)):
+        return None
+    return float(text)
+
+
 def finite_number(value: object, where: str, unit: str = "") -> float:
-    """``value`` as a finite float, or an InputError ``"<where>: got …, expected a (finite) number [in unit]"``."""
+    """``value`` as a finite float, or an InputError ``"<where>: got …, expected a (finite) number [in unit]"``.
+
+    A string must be a number by :data:`NUMBER` (what the project's own CSVs hold); ``2_700`` or
+    full-width digits, which Python's ``float()`` would take, are refused.
+    """
     in_unit = f" in {unit}" if unit else ""
-    try:
-        number = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise InputError(f"{where}: got {value!r}, expected a number{in_unit}") from None
+    if isinstance(value, str):
+        number = parse_number(value)
+        if number is None:
+            raise InputError(f"{where}: got {shown(value)}, expected {number_expected(value)}{in_unit}")
+    else:
+        try:
+            number = float(value)  # type: ignore[arg-type]
+        except (TypeError, ValueError, OverflowError):
+            raise InputError(f"{where}: got {shown(value)}, expected a number{in_unit}") from None
     if not math.isfinite(number):
-        raise InputError(f"{where}: got {value!r}, expected a finite number{in_unit}")
+        raise InputError(f"{where}: got {shown(value)}, expected a finite number{in_unit}")
     return number
 
 
-def key_text(part: object) -> str:
-    """A user-given key or name as it may appear in a one-line message: quoted if it holds a line
-    break or another unprintable character (which would split or garble the line)."""
-    text = str(part)
-    return text if text.isprintable() else repr(text)
+def number_expected(text: str) -> str:
+    """What a text that is not a number by :data:`NUMBER` should have been: ``a number``, or, for one that
+    Python's float() would read (``2_700``, ``２７００``), :data:`NUMBER_FORM`, which says why it is not."""
+    try:
+        float(text)
+    except ValueError:
+        return "a number"
+    return NUMBER_FORM
+
+
+def key_text(part: object, limit: int = KEY_CHARACTERS) -> str:
+    """A user-given key, name or argument as it may appear in a one-line message: as it is if it is
+    printable and at most ``limit`` characters, else quoted, escaped and cut by :func:`shown` (a line
+    break or an escape sequence would split or garble the line; a megabyte key would bury it)."""
+    text = part if isinstance(part, str) else str(part)
+    if len(text) <= limit and text.isprintable():
+        return text
+    return shown(text, limit)
+
+
+def names_text(names: Iterable[object], most: int = 12) -> str:
+    """``a, b, c`` for names a user gave (CSV columns, keys): each by :func:`key_text`, at most ``most``
+    of them, then how many more there are."""
+    shown_names: list[str] = []
+    rest = 0
+    for name in names:
+        if len(shown_names) < most:
+            shown_names.append(key_text(name, SHOWN_CHARACTERS))
+        else:
+            rest += 1
+    return ", ".join(shown_names) + (f" and {rest} more" if rest else "")
 
 
 def did_you_mean(word: str, choices: Iterable[str]) -> str:
     """Return ``"; did you mean 'x'?"`` for the closest choice, or ``""`` if none is close."""
     choices = list(choices)
+    if len(word) > SUGGESTION_CHARACTERS:
+        return ""
     by_lower = {c.lower(): c for c in choices}
     close = difflib.get_close_matches(word.lower(), list(by_lower), n=1, cutoff=0.6)
     return f"; did you mean '{by_lower[close[0]]}'?" if close else ""

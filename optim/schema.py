@@ -13,7 +13,6 @@ config (:mod:`optim.config`), the Problem contract (:mod:`optim.problem`) and ev
 
 from __future__ import annotations
 
-import math
 import re
 import types
 import typing
@@ -22,7 +21,7 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Strict, ValidationError
 
-from optim.errors import did_you_mean, key_text, one_of
+from optim.errors import ARGUMENT_CHARACTERS, did_you_mean, key_text, one_of, shown
 
 
 class StrictModel(BaseModel):
@@ -79,8 +78,9 @@ def describe_validation_error(
     errors = exc.errors(include_url=False)
     first = errors[0]
     loc = tuple(first["loc"])
-    union = [e for e in errors if tuple(e["loc"][:-1]) == loc[:-1] and str(e["loc"][-1]) in SCALAR_LABELS]
-    if len(union) > 1 and str(loc[-1]) in SCALAR_LABELS:
+    # a model-level check (e.g. "'grid' or 'cases', not both") has an empty loc: the whole document is the value
+    union = [e for e in errors if e["loc"] and tuple(e["loc"][:-1]) == loc[:-1] and str(e["loc"][-1]) in SCALAR_LABELS]
+    if loc and len(union) > 1 and str(loc[-1]) in SCALAR_LABELS:
         # a value of a scalar union (e.g. an IPOPT option) matched none of its types: one message
         parent = _strip_union_tags(model, loc[:-1])
         keypath = ".".join(key_text(p) for p in (*prefix, *parent))
@@ -164,11 +164,11 @@ def source_of(keypath: str, path: Path | str, overrides: list[str]) -> str:
     for item in reversed(overrides):
         key = item.split("=", 1)[0].strip()
         if keypath == key or keypath.startswith(key + "."):
-            return f"--set {item} (on {path})"
+            return f"--set {key_text(item, ARGUMENT_CHARACTERS)} (on {path})"
         if key.startswith(keypath + "."):
             inside.append(item)
     if inside:
-        return f"{path} with --set {inside[0]}"
+        return f"{path} with --set {key_text(inside[0], ARGUMENT_CHARACTERS)}"
     return str(path)
 
 
@@ -198,16 +198,22 @@ def _expected(msg: str) -> str:
     msg = re.sub(r", unable to (parse|interpret) .*$", "", msg)
     msg = re.sub(r"a valid dictionary or (instance of|object to extract fields from)\b.*$", "a mapping of keys", msg)
     msg = msg.replace("a valid tuple", "a list [lower, upper]")
+    if not msg.isprintable():  # a validator's message that quotes a user's key with a line break in it
+        msg = shown(msg, MAX_EXPECTED)
+    elif len(msg) > MAX_EXPECTED:
+        msg = msg[: MAX_EXPECTED - 3] + "..."
     return msg[0].lower() + msg[1:] if msg else msg
 
 
+#: the longest "expected …" of a validator's message (one that quotes a user's value is cut there)
+MAX_EXPECTED = 300
+
+
 def _short(value: Any) -> str:
+    """A value in YAML's words where they differ from Python's (null, true), else bounded and escaped (shown)."""
     if value is None or isinstance(value, bool):
         return {None: "null", True: "true", False: "false"}[value]
-    if isinstance(value, float) and not math.isfinite(value):
-        return str(value)
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
+    return shown(value)
 
 
 def _unwrap(annotation: Any) -> list[Any]:

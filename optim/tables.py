@@ -8,13 +8,14 @@ leading fields as an index and shift every column), a missing column, a cell tha
 from __future__ import annotations
 
 import csv
+from collections import Counter
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from optim.errors import InputError, finite_number
+from optim.errors import InputError, finite_number, key_text
 
 
 def read_csv_table(path: Path, label: str) -> pd.DataFrame:
@@ -38,10 +39,11 @@ def read_csv_table(path: Path, label: str) -> pd.DataFrame:
     if not rows:
         raise InputError(f"{label}: empty file, expected a header and at least one data row")
     header = rows[0]
-    repeated = [c for c in dict.fromkeys(header) if header.count(c) > 1]
+    counts = Counter(header)
+    repeated = [c for c in counts if counts[c] > 1]
     if repeated:
-        raise InputError(f"{label}: column '{repeated[0]}' appears {header.count(repeated[0])} times in the header; "
-                         "expected each column once")
+        raise InputError(f"{label}: column '{key_text(repeated[0])}' appears {counts[repeated[0]]} times in the "
+                         "header; expected each column once")
     if len(rows) == 1:
         raise InputError(f"{label}: no data rows, only a header")
     for number, row in enumerate(rows[1:]):
@@ -57,7 +59,8 @@ def read_csv_table(path: Path, label: str) -> pd.DataFrame:
 def numeric_columns(
     frame: pd.DataFrame, names: Sequence[str], label: str, what: str, rows: Sequence[int] | None = None
 ) -> np.ndarray:
-    """The named columns as floats, (rows, len(names)); every cell must be a finite number.
+    """The named columns as floats, (rows, len(names)); every cell must be a finite number in ASCII digits
+    (:func:`optim.errors.finite_number`: ``2_700`` or ``２７００``, which Python's float() takes, are refused).
 
     ``rows`` selects data rows (0 = first after the header; default all), kept in messages as numbered.
     """

@@ -38,8 +38,9 @@ from typing import Annotated, Literal
 import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
-from pydantic import AfterValidator, Field
+from pydantic import AfterValidator, Field, model_validator
 
+from optim.algorithms import field_error
 from optim.ops import NUMPY
 from optim.schema import Bool, Float, Int, Range, StrictModel
 
@@ -347,6 +348,10 @@ ElevationRange = Annotated[tuple[Float, Float], AfterValidator(_check_elevation)
 # workspace sampling
 
 
+#: the most workspace poses (an analysis evaluates the design at each pose and elevation: about 1.5 GB at 10⁶)
+MAX_POSES = 1_000_000
+
+
 class PlatformWorkspace(StrictModel):
     """The required workspace about the zero pose, and how it is sampled.
 
@@ -364,6 +369,29 @@ class PlatformWorkspace(StrictModel):
     sampling: Literal["corners", "grid"] = "corners"
     points_per_axis: Int = Field(default=3, ge=2, le=15)
     include_centre: Bool = True
+
+    @model_validator(mode="after")
+    def _poses_bounded(self) -> PlatformWorkspace:
+        """A grid of 15 points on all six axes would be 11 M poses (an analysis of many GB): at most MAX_POSES."""
+        count = self.pose_count()
+        if count > MAX_POSES:
+            free = len(self._free_ranges())
+            raise field_error(("points_per_axis",), self.points_per_axis,
+                              f"expected at most {MAX_POSES} poses; {self.points_per_axis} points on each of {free} "
+                              f"axes that are not fixed give {count}")
+        return self
+
+    def _free_ranges(self) -> list[tuple[float, float]]:
+        ranges = (self.x_mm, self.y_mm, self.z_mm, self.rot_z_deg, self.rot_y_deg, self.rot_x_deg)
+        return [r for r in ranges if r[0] != r[1]]
+
+    def pose_count(self) -> int:
+        """How many poses :meth:`poses` gives (without building them)."""
+        free = len(self._free_ranges())
+        per_axis = 2 if self.sampling == "corners" else self.points_per_axis
+        # the centre is a pose of the box already when nothing is free, or on a grid of odd points per axis
+        centre_in = free == 0 or (self.sampling == "grid" and per_axis % 2 == 1)
+        return per_axis**free + (1 if self.include_centre and not centre_in else 0)
 
     def poses(self) -> NDArray[np.float64]:
         """(M, 6) poses ``[x, y, z, α, β, γ]`` in SI (m, rad), offsets from the zero pose."""

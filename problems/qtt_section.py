@@ -47,8 +47,9 @@ from optim.problems.platform import (
     symmetric_stewart_points,
 )
 from optim.problems.qtt import SI_SCALE, TABLE_3_DESIGN, VARIABLE_NAMES, QTTDimensionalProblem, attachment_points
-from pydantic import Field
+from pydantic import Field, model_validator
 
+from optim.algorithms import field_error
 from optim.errors import ConfigError, InputError
 from optim.inputs import Struct
 from optim.ops import CASADI
@@ -105,6 +106,10 @@ class Buckling(StrictModel):
     effective_length_factor: Float = Field(default=1.0, gt=0, description="1 for joints at both ends")
 
 
+#: the most (pose, elevation node) pairs per design: an analysis at 10⁷ needs about 1 GB
+MAX_POSE_ELEVATIONS = 10_000_000
+
+
 class QTTSectionParameters(StrictModel):
     """Fixed parameters of the section problem (``problem.parameters``)."""
 
@@ -122,6 +127,16 @@ class QTTSectionParameters(StrictModel):
     stiffness_rotation_length_mm: Float = Field(
         default=1.0, gt=0, description="weight of rotations in ‖X‖ (1 mm: X in mm and rad, the paper's kN/mm)")
     stiffness_map_points: Int = Field(default=13, ge=2, le=101, description="x and y points of the analyze maps")
+
+    @model_validator(mode="after")
+    def _evaluations_bounded(self) -> QTTSectionParameters:
+        """Each design is evaluated at every pose and elevation node: at most MAX_POSE_ELEVATIONS of them."""
+        poses = self.workspace.pose_count()
+        if poses * self.elevation_nodes > MAX_POSE_ELEVATIONS:
+            raise field_error(("elevation_nodes",), self.elevation_nodes,
+                              f"expected at most {MAX_POSE_ELEVATIONS} poses × elevation nodes; {poses} poses × "
+                              f"{self.elevation_nodes} nodes give {poses * self.elevation_nodes}")
+        return self
 
 
 def parse_design_from(text: str, source: str) -> dict[str, float]:

@@ -33,8 +33,9 @@ from typing import Literal
 import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
-from pydantic import Field, field_validator
+from pydantic import Field, field_validator, model_validator
 
+from optim.algorithms import field_error
 from optim.errors import ConfigError, InputError
 from optim.ops import NUMPY
 from optim.problem import Constraint, ModelProblem, Objective
@@ -55,6 +56,10 @@ from .orientation import ORIENTATIONS, Orientation, TiltOptimiser, Trajectory, c
 from .tensions import improved_closed_form
 
 KN = 1e-3  # kN per N
+
+
+#: the most (Za, Az) points of the analysis grid: 10⁵ take about 400 MB and several minutes
+MAX_ANALYSIS_POINTS = 100_000
 
 
 class Analysis(StrictModel):
@@ -98,6 +103,23 @@ class FASTCableParameters(StrictModel):
         if not 0.0 < value[0] < value[1]:
             raise ValueError("expected [t_min, t_max] with 0 < t_min < t_max")
         return value
+
+    @model_validator(mode="after")
+    def _analysis_grid_bounded(self) -> FASTCableParameters:
+        """The analysis grid (Za range of the trajectory in zenith steps × 360° in azimuth steps) has at most
+        MAX_ANALYSIS_POINTS points: a step of 1e-9° would be billions (each point solves the tensions of every mode)."""
+        lo, hi = self.trajectory.zenith_deg
+        grid = self.analysis
+        zeniths = math.floor((hi - lo + 1e-9) / grid.zenith_step_deg) + 1
+        azimuths = math.ceil((360.0 - 1e-9) / grid.azimuth_step_deg)
+        if zeniths * azimuths > MAX_ANALYSIS_POINTS:
+            key, step = (("zenith_step_deg", grid.zenith_step_deg) if zeniths >= azimuths
+                         else ("azimuth_step_deg", grid.azimuth_step_deg))
+            raise field_error(("analysis", key), step,
+                              f"expected a grid of at most {MAX_ANALYSIS_POINTS} points; Za {lo:g}–{hi:g}° in "
+                              f"{grid.zenith_step_deg:g}° steps × Az in {grid.azimuth_step_deg:g}° steps give "
+                              f"{zeniths * azimuths}")
+        return self
 
 
 class FASTCableProblem(ModelProblem):

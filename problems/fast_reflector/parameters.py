@@ -17,6 +17,7 @@ the Newton solve of eq (8) and the smooth |·| and max of
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 from optim.problems.fast_reflector.readings import (
@@ -31,8 +32,9 @@ from optim.problems.fast_reflector.readings import (
     SupportDeviation,
     SupportOrientationName,
 )
-from pydantic import Field, field_validator
+from pydantic import Field, field_validator, model_validator
 
+from optim.algorithms import field_error
 from optim.schema import Float, Int, StrictModel
 
 
@@ -44,6 +46,14 @@ class ActuatorInputError(StrictModel):
         default="worst_case",
         description="worst_case: per panel the worst of the 8 sign patterns ±δz_max; all_equal: δz = +δz_max on "
                     "every actuator, the paper's printed [1, 1, 1] mm")
+
+
+#: the smallest side length of the analysis grid [m] (the meridian is tiled by panels of each side length)
+MIN_ANALYSIS_SIDE_LENGTH_M = 0.01
+#: the most side lengths of the analysis grid (rms.csv), and of side lengths × panel_nodes × ray_nodes:
+#: 600 × 200 × 400 (4.8·10⁷) take about 1.6 GB
+MAX_ANALYSIS_SIDE_LENGTHS = 10_000
+MAX_ANALYSIS_NODES = 50_000_000
 
 
 class FASTReflectorParameters(StrictModel):
@@ -105,7 +115,24 @@ class FASTReflectorParameters(StrictModel):
         start, stop, step = value
         if not (0 < start < stop and step > 0):
             raise ValueError("expected [start, stop, step] with 0 < start < stop and step > 0")
+        if start < MIN_ANALYSIS_SIDE_LENGTH_M:  # the meridian tiled by panels of 1 µm would be 10⁸ panels
+            raise ValueError(f"expected [start, stop, step] with start ≥ {MIN_ANALYSIS_SIDE_LENGTH_M:g} m")
         return value
+
+    @model_validator(mode="after")
+    def _side_lengths_bounded(self) -> FASTReflectorParameters:
+        """rms.csv evaluates every side length of the grid at once, at panel_nodes × ray_nodes points each."""
+        start, stop, step = self.analysis_side_lengths_m
+        count = math.floor((stop - start) / step + 0.5) + 1
+        most = min(MAX_ANALYSIS_SIDE_LENGTHS, MAX_ANALYSIS_NODES // (self.panel_nodes * self.ray_nodes))
+        if count > most:
+            nodes = "" if most == MAX_ANALYSIS_SIDE_LENGTHS else (
+                f" with panel_nodes {self.panel_nodes} × ray_nodes {self.ray_nodes} (side lengths × nodes ≤ "
+                f"{MAX_ANALYSIS_NODES})")
+            raise field_error(("analysis_side_lengths_m",), list(self.analysis_side_lengths_m),
+                              f"expected at most {most} side lengths{nodes}; {start:g} to {stop:g} m in steps of "
+                              f"{step:g} m give {count}")
+        return self
 
     @property
     def focal_length_m(self) -> float:

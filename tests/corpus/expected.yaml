@@ -12,8 +12,9 @@
 #
 # A config entry is a base and one change, written to a temporary file ({file}):
 # about    what is wrong, one line; the file starts with the line "# corpus: <about>"
-# base     a file of tests/corpus/bases/: frozen copies of configs/*.yaml (as of commit e426b74). Do not edit
-#          them (pinned messages give their line numbers); add a new base instead
+# base     a file of tests/corpus/bases/: frozen copies of configs/*.yaml (as of commit e426b74; fast_cable.yaml
+#          and fast_reflector.yaml as of defc979). Do not edit them (pinned messages give their line numbers);
+#          add a new base instead
 # set      {dotted.key.path: value}: set in the parsed base (a list index is a number; one past the end
 #          appends; missing mappings on the way are created); the result is written with yaml.safe_dump
 # unset    [dotted.key.path, …]: deleted from the parsed base
@@ -1086,3 +1087,234 @@ configs/128_hybrid_start_pop_size_below_directions.yaml:
   set: {algorithm.start: {name: nsga3, pop_size: 8}}
   command: evaluate {file}
   error: '{file}: algorithm.start.pop_size: got 8, expected at least the 13 reference directions (das-dennis, n_partitions 12, 2 objectives), or null for one design per direction'
+
+# Hostile input (issue 16): bounded reading of YAML, bounded and escaped echoes, strict CSV numbers, the
+# compare gate's arguments, upper bounds of algorithm settings and analysis grids. Cases that need a FIFO,
+# /dev/zero, megabytes or thousands of levels are in tests/test_input_bounds.py.
+
+configs/129_complex_key.yaml:
+  about: a list as a mapping key (YAML's "? [a, b]")
+  text: "? [a, b]\n: 1\n"
+  command: evaluate {file}
+  error: '{file}: line 1, column 3: got a list as a mapping key, expected a key that is a name or a number'
+
+configs/130_mapping_as_key.yaml:
+  about: a mapping as a key of algorithm
+  base: qtt.yaml
+  replace: {old: '  pop_size: 100', new: "  ? {pop_size: 1}\n  : 100"}
+  command: evaluate {file}
+  error: '{file}: line 60, column 5: got a mapping as a mapping key, expected a key that is a name or a number'
+
+configs/131_nested_too_deep.yaml:
+  about: lists nested 65 deep, one more than the reader takes
+  text: "x: [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]\n"
+  command: evaluate {file}
+  error: '{file}: line 1, column 67: got lists and mappings nested more than 64 deep, expected at most 64 levels'
+
+configs/132_alias_bomb.yaml:
+  about: an alias bomb, each level naming the one before eight times (2·8⁸ values expanded)
+  text: "a: &b0 [x, x]\nb1: &b1 [*b0, *b0, *b0, *b0, *b0, *b0, *b0, *b0]\nb2: &b2 [*b1, *b1, *b1, *b1, *b1, *b1, *b1, *b1]\nb3: &b3 [*b2, *b2, *b2, *b2, *b2, *b2, *b2, *b2]\nb4: &b4 [*b3, *b3, *b3, *b3, *b3, *b3, *b3, *b3]\nb5: &b5 [*b4, *b4, *b4, *b4, *b4, *b4, *b4, *b4]\nb6: &b6 [*b5, *b5, *b5, *b5, *b5, *b5, *b5, *b5]\nb7: &b7 [*b6, *b6, *b6, *b6, *b6, *b6, *b6, *b6]\nb8: &b8 [*b7, *b7, *b7, *b7, *b7, *b7, *b7, *b7]\n"
+  command: evaluate {file}
+  error: '{file}: line 8, column 10: got more than 1000000 values with every alias expanded, expected at most 1000000 (each use of an alias counts all the values it names)'
+
+configs/133_aliased_problem_name.yaml:
+  about: a problem name of 940 000 values through aliases, under the reader's bound; the message shows 60 characters of it
+  base: qtt.yaml
+  replace: {old: 'name: qtt', new: 'name: [&b0 [x, x], &b1 [*b0, *b0, *b0, *b0, *b0, *b0, *b0, *b0], &b2 [*b1, *b1, *b1, *b1, *b1, *b1, *b1, *b1], &b3 [*b2, *b2, *b2, *b2, *b2, *b2, *b2, *b2], &b4 [*b3, *b3, *b3, *b3, *b3, *b3, *b3, *b3], &b5 [*b4, *b4, *b4, *b4, *b4, *b4, *b4, *b4], &b6 [*b5, *b5, *b5, *b5, *b5, *b5, *b5, *b5]]'}
+  command: evaluate {file}
+  error: '{file}: problem.name: got [[''x'', ''x''], [[''x'', ''x''], [''x'', ''x''], [''x'', ''x''], [''x'', ''..., expected a valid string'
+
+configs/134_recursive_alias.yaml:
+  about: an alias inside the list it names (a list containing itself)
+  text: "a: &a [1, *a]\n"
+  command: evaluate {file}
+  error: '{file}: line 1, column 11: got the alias *a inside the value it names, expected an alias to a value defined before it (a value cannot contain itself)'
+
+configs/135_duplicate_anchor.yaml:
+  about: one anchor defined twice
+  text: "a: &x 1\nb: &x 2\n"
+  command: evaluate {file}
+  error: '{file}: malformed YAML: line 2, column 4: found duplicate anchor ''x'' (first at line 1, column 4)'
+
+configs/136_problem_name_line_break_and_escape.yaml:
+  about: a problem name with a line break and an ANSI colour escape
+  base: qtt.yaml
+  set: {problem.name: "qt\nt\e[31m"}
+  command: evaluate {file}
+  error: '{file}: problem.name: got ''qt\nt\x1b[31m'', expected a registered problem name or a ''module:Class'' path: printable, at most 200 characters'
+
+configs/137_problem_name_too_long.yaml:
+  about: a problem name of 250 characters
+  base: qtt.yaml
+  set: {problem.name: qqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqq}
+  command: evaluate {file}
+  error: '{file}: problem.name: got ''qqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqq..., expected a registered problem name or a ''module:Class'' path: printable, at most 200 characters'
+
+configs/138_key_with_escape_sequence.yaml:
+  about: an unknown key holding an ANSI escape (a quoted YAML key)
+  base: qtt.yaml
+  replace: {old: '  pop_size: 100', new: '  "pop\e[31msize": 100'}
+  command: evaluate {file}
+  error: '{file}: algorithm.''pop\x1b[31msize'': unknown key; did you mean ''pop_size''?'
+
+configs/139_sweep_empty_grid.yaml:
+  about: a sweep whose grid gives a key no values
+  text: "base: qtt.yaml\ngrid: {algorithm.pop_size: []}\n"
+  command: sweep {file}
+  error: '{file}: grid.algorithm.pop_size: got [], expected a list of at least 1 item'
+
+configs/140_sweep_grid_and_cases.yaml:
+  about: a sweep with both a grid and a list of cases
+  text: "base: qtt.yaml\ngrid: {algorithm.pop_size: [10]}\ncases: [{algorithm.pop_size: 20}]\n"
+  command: sweep {file}
+  error: '{file}: cases: given beside grid, expected ''grid'' or ''cases'', not both'
+
+configs/141_sweep_alias_bomb.yaml:
+  about: a sweep whose set is an alias bomb (it would be expanded by json.dumps for every case)
+  text: "base: qtt.yaml\nx: &b0 [x, x]\ny: &b1 [*b0, *b0, *b0, *b0, *b0, *b0, *b0, *b0]\nz: &b2 [*b1, *b1, *b1, *b1, *b1, *b1, *b1, *b1]\nset: {a: &b3 [*b2, *b2, *b2, *b2, *b2, *b2, *b2, *b2], b: &b4 [*b3, *b3, *b3, *b3, *b3, *b3, *b3, *b3], c: &b5 [*b4, *b4, *b4, *b4, *b4, *b4, *b4, *b4], d: &b6 [*b5, *b5, *b5, *b5, *b5, *b5, *b5, *b5], e: [*b6, *b6, *b6, *b6, *b6, *b6, *b6, *b6]}\n"
+  command: sweep {file}
+  error: '{file}: line 5, column 207: got more than 1000000 values with every alias expanded, expected at most 1000000 (each use of an alias counts all the values it names)'
+
+configs/142_pop_size_too_large.yaml:
+  about: a population of 10⁹ (75 GiB)
+  base: qtt.yaml
+  set: {algorithm.pop_size: 1000000000}
+  command: evaluate {file}
+  error: '{file}: algorithm.pop_size: got 1000000000, expected a number less than or equal to 100000'
+
+configs/143_n_offsprings_too_large.yaml:
+  about: 10⁴⁰ offspring a generation
+  base: qtt.yaml
+  set: {algorithm.n_offsprings: 10000000000000000000000000000000000000000}
+  command: evaluate {file}
+  error: '{file}: algorithm.n_offsprings: got 10000000000000000000000000000000000000000, expected a number less than or equal to 100000'
+
+configs/144_n_gen_too_large.yaml:
+  about: 10⁸ generations
+  base: qtt.yaml
+  set: {algorithm.termination.n_gen: 100000000}
+  command: evaluate {file}
+  error: '{file}: algorithm.termination.n_gen: got 100000000, expected a number less than or equal to 10000000'
+
+configs/145_n_eval_too_large.yaml:
+  about: 10¹³ evaluations
+  base: qtt.yaml
+  set: {algorithm.termination: {n_eval: 10000000000000}}
+  command: evaluate {file}
+  error: '{file}: algorithm.termination.n_eval: got 10000000000000, expected a number less than or equal to 1000000000000'
+
+configs/146_nsga3_pop_size_too_large.yaml:
+  about: an NSGA-III population of 200 000
+  base: qtt.yaml
+  set: {algorithm.name: nsga3, algorithm.pop_size: 200000}
+  command: evaluate {file}
+  error: '{file}: algorithm.pop_size: got 200000, expected a number less than or equal to 100000'
+
+configs/147_nlp_max_iter_beyond_32_bits.yaml:
+  about: IPOPT's max_iter of 2³¹ (IPOPT's integers are 32-bit)
+  base: qtt_nlp.yaml
+  set: {algorithm.max_iter: 2147483648}
+  command: evaluate {file}
+  error: '{file}: algorithm.max_iter: got 2147483648, expected a number less than or equal to 2147483647'
+
+configs/148_hybrid_polish_max_iter_huge.yaml:
+  about: the polish's max_iter of 10⁴⁰ (wrapped to 0 by CasADi, every subproblem failed)
+  base: qtt_hybrid.yaml
+  set: {algorithm.polish.max_iter: 10000000000000000000000000000000000000000}
+  command: evaluate {file}
+  error: '{file}: algorithm.polish.max_iter: got 10000000000000000000000000000000000000000, expected a number less than or equal to 2147483647'
+
+configs/149_nlp_integer_option_beyond_32_bits.yaml:
+  about: an integer IPOPT option passed through beyond 32 bits
+  base: qtt_nlp.yaml
+  set: {algorithm.options.acceptable_iter: 10000000000000000000000000000000000000000}
+  command: evaluate {file}
+  error: '{file}: algorithm.options.acceptable_iter: got 10000000000000000000000000000000000000000, expected an integer from -2147483648 to 2147483647 (IPOPT''s integers are 32-bit)'
+
+configs/150_workspace_grid_too_many_poses.yaml:
+  about: a workspace grid of 15 points on all six axes (11 million poses)
+  base: qtt.yaml
+  set:
+    problem.parameters.workspace.sampling: grid
+    problem.parameters.workspace.points_per_axis: 15
+    problem.parameters.workspace.rot_z_deg: [-1.0, 1.0]
+  command: evaluate {file}
+  error: '{file}: problem.parameters.workspace.points_per_axis: got 15, expected at most 1000000 poses; 15 points on each of 6 axes that are not fixed give 11390625'
+
+configs/151_section_poses_times_elevation_nodes.yaml:
+  about: 759 375 poses at 64 elevation nodes each
+  base: qtt_section.yaml
+  set: {problem.parameters.workspace.points_per_axis: 15, problem.parameters.elevation_nodes: 64}
+  command: evaluate {file}
+  error: '{file}: problem.parameters.elevation_nodes: got 64, expected at most 10000000 poses × elevation nodes; 759375 poses × 64 nodes give 48600000'
+
+configs/152_cable_analysis_zenith_step_tiny.yaml:
+  about: an analysis grid in zenith steps of 1e-9 degrees
+  base: fast_cable.yaml
+  set: {problem.parameters.analysis.zenith_step_deg: 1.0e-09}
+  command: evaluate {file}
+  error: '{file}: problem.parameters.analysis.zenith_step_deg: got 1e-09, expected a grid of at most 100000 points; Za 0–60° in 1e-09° steps × Az in 5° steps give 4320000000072'
+
+configs/153_cable_analysis_azimuth_step_tiny.yaml:
+  about: an analysis grid in azimuth steps of a thousandth of a degree
+  base: fast_cable.yaml
+  set: {problem.parameters.analysis.azimuth_step_deg: 0.001}
+  command: evaluate {file}
+  error: '{file}: problem.parameters.analysis.azimuth_step_deg: got 0.001, expected a grid of at most 100000 points; Za 0–60° in 5° steps × Az in 0.001° steps give 4680000'
+
+configs/154_reflector_side_length_step_tiny.yaml:
+  about: rms.csv side lengths in steps of 1e-12 m
+  base: fast_reflector.yaml
+  set: {problem.parameters.analysis_side_lengths_m: [4.0, 10.0, 1.0e-12]}
+  command: evaluate {file}
+  error: '{file}: problem.parameters.analysis_side_lengths_m: got [4.0, 10.0, 1e-12], expected at most 10000 side lengths; 4 to 10 m in steps of 1e-12 m give 6000000000001'
+
+configs/155_reflector_side_length_start_tiny.yaml:
+  about: rms.csv side lengths from a nanometre (the meridian tiled by 10¹¹ panels)
+  base: fast_reflector.yaml
+  set: {problem.parameters.analysis_side_lengths_m: [1.0e-09, 10.0, 1.0]}
+  command: evaluate {file}
+  error: '{file}: problem.parameters.analysis_side_lengths_m: got [1e-09, 10.0, 1.0], expected [start, stop, step] with start ≥ 0.01 m'
+
+configs/156_reflector_side_lengths_times_nodes.yaml:
+  about: 1201 side lengths at the most panel and ray nodes
+  base: fast_reflector.yaml
+  set: {problem.parameters.analysis_side_lengths_m: [4.0, 10.0, 0.005], problem.parameters.panel_nodes: 200, problem.parameters.ray_nodes: 400}
+  command: evaluate {file}
+  error: '{file}: problem.parameters.analysis_side_lengths_m: got [4.0, 10.0, 0.005], expected at most 625 side lengths with panel_nodes 200 × ray_nodes 400 (side lengths × nodes ≤ 50000000); 4 to 10 m in steps of 0.005 m give 1201'
+
+csv/043_underscore_digits.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}, row 0: h_B_mm: got ''1_280.37'', expected a number in ASCII digits, e.g. 2700, -0.5 or 2.7e3'
+
+csv/044_arabic_indic_digits.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}, row 0: h_B_mm: got ''١٢٨٠'', expected a number in ASCII digits, e.g. 2700, -0.5 or 2.7e3'
+
+csv/045_full_width_digits.csv:
+  command: evaluate {root}/configs/qtt.yaml --from-csv {file}
+  error: '--from-csv {file}, row 0: h_B_mm: got ''１２８０'', expected a number in ASCII digits, e.g. 2700, -0.5 or 2.7e3'
+
+csv/046_front_underscore_objective.csv:
+  command: compare {file} --minimize f1 f2
+  error: '{file}, row 1: f1: got ''2_000'', expected a number in ASCII digits, e.g. 2700, -0.5 or 2.7e3'
+
+csv/047_front_fail_if_worse_nan.csv:
+  command: compare {file} {root}/tests/corpus/csv/030_front_f1_f2.csv --minimize f1 f2 --baseline 030_front_f1_f2 --fail-if-worse nan
+  error: 'optim compare: argument --fail-if-worse: got ''nan'', expected a percentage from 0 to 100 (see optim compare --help)'
+
+csv/048_front_fail_if_worse_negative.csv:
+  command: compare {file} {root}/tests/corpus/csv/030_front_f1_f2.csv --minimize f1 f2 --baseline 030_front_f1_f2 --fail-if-worse -5
+  error: 'optim compare: argument --fail-if-worse: got ''-5'', expected a percentage from 0 to 100 (see optim compare --help)'
+
+csv/049_front_reference_nan.csv:
+  command: compare {file} --minimize f1 f2 --reference nan,nan
+  error: 'optim compare: argument --reference: got ''nan,nan'', expected finite numbers separated by commas, one per objective (see optim compare --help)'
+
+csv/050_front_reference_inf.csv:
+  command: compare {file} --minimize f1 f2 --reference inf,inf
+  error: 'optim compare: argument --reference: got ''inf,inf'', expected finite numbers separated by commas, one per objective (see optim compare --help)'
+
+csv/051_front_fail_if_worse_above_100.csv:
+  command: compare {file} {root}/tests/corpus/csv/030_front_f1_f2.csv --minimize f1 f2 --baseline 030_front_f1_f2 --fail-if-worse 150
+  error: 'optim compare: argument --fail-if-worse: got ''150'', expected a percentage from 0 to 100 (see optim compare --help)'

@@ -1,0 +1,73 @@
+# FAST feed-cabin cable suspension (Zheng, Zhu & Liu 2007, J. Huaqiao Univ. 28(3):345-349): choose the
+# layout of the six cables (anchor ring, anchor heights, cabin attachment rings, twists) so that every
+# cable stays in tension over the whole feed cap, trading the largest tension against the smallest.
+#   python -m optim run configs/fast_cable.yaml
+#   python -m optim analyze configs/fast_cable.yaml --out results/fast_cable/paper   # the paper's layout
+#   python -m optim run configs/fast_cable.yaml --set 'algorithm={name: nlp, n_levels: 10, multistart: 2}'
+#       (IPOPT on the same model; give it extra starts: from the paper's layout alone it may stop infeasible)
+# The lead registers the short name `fast_cable`; until then the class path works.
+problem:
+  name: fast_cable
+  parameters:
+    n_cables: 6                         # the paper's IRPM6-3R3T (§2.3, §3.1); 7, 8 … add redundant cables
+    cabin_mass_kg: 30000.0              # §3.1
+    gravity_m_s2: 9.81                  # not in the paper
+    centre_of_mass_m: [0.0, 0.0, 0.0]   # cabin frame; the paper gives none: at the reference point P
+    external_wrench: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]   # [N, N·m], world frame, about P (e.g. wind)
+    tension_limits_kN: [10.0, 500.0]    # [t_min, t_max]; the paper gives none (taut cable / cable rating)
+    orientation: level                  # level (§3.3's simulation) | pointing (§1: axis at the centre) | optimised
+                                        # (an IPOPT solve per pose and design: for analyze/evaluate, slow in run)
+    tilt_limit_deg: 15.0                # optimised mode only: tilt of the cabin axis from the vertical
+    tension_distribution: closed_form   # m > 6 only; improved_closed_form (Pott 2014) for nsga2 only
+    layout_rotation_deg: 0.0            # first upper anchor at 180° (A1), as in §3.1
+    lower_anchor_offset_deg: null       # null = half the lower spacing (60° for six cables: A4 at 240°)
+    reflector_rim_radius_m: 250.0       # FAST's 500 m aperture
+    rim_clearance_m: 0.0
+    cable_clearance_m: 0.5              # used by the cable_clearance constraint (off below)
+    trajectory:                         # §1: heights, anchors and the cap share one frame, origin at the
+      sphere_radius_m: 160.0            #     centre of the feed sphere (= the reflector's sphere centre)
+      sphere_centre_m: [0.0, 0.0, 0.0]
+      zenith_deg: [0.0, 60.0]
+      zenith_points: 7                  # Za = 0, 10, …, 60°
+      azimuth_points: 24                # Az every 15°; 1 + 6 × 24 = 145 poses
+    analysis:                           # `optim analyze`: a finer grid (Za = 20, 40, 60° always included)
+      zenith_step_deg: 5.0
+      azimuth_step_deg: 5.0
+      modes: [level, pointing, optimised]
+  variables:                            # bounds [lower, upper]
+    anchor_radius_m: [220.0, 350.0]
+    upper_anchor_height_m: [20.0, 250.0]
+    lower_anchor_height_m: [20.0, 250.0]
+    cabin_upper_radius_m: [0.5, 7.0]
+    cabin_lower_radius_m: [0.5, 7.0]
+    cabin_upper_height_m: [0.0, 10.0]
+    cabin_lower_height_m: [-10.0, 0.0]
+    upper_cable_twist_deg: [-90.0, 90.0]
+    lower_cable_twist_deg: [-90.0, 90.0]
+  objectives: [max_tension_kN, min_tension_kN]
+  constraints:
+    tension_min: true
+    tension_max: true
+    anchors_outside_rim: true
+    anchor_order: true
+    cable_clearance: false
+  reference_design:                     # §3.1 (B3 at 0°, the blank in print; α = 46° has no role)
+    anchor_radius_m: 280.0
+    upper_anchor_height_m: 105.0
+    lower_anchor_height_m: 90.0
+    cabin_upper_radius_m: 0.5           # rr, B4–B6
+    cabin_lower_radius_m: 6.0           # r, B1–B3
+    cabin_upper_height_m: 6.4
+    cabin_lower_height_m: -3.6
+    upper_cable_twist_deg: -60.0        # B1 120° − A1 180°
+    lower_cable_twist_deg: 0.0          # B4 240° − A4 240°
+
+algorithm:
+  name: nsga2
+  pop_size: 100
+  termination: {n_gen: 150}
+  seed: 1
+
+output:
+  root: results
+  progress_every: 10

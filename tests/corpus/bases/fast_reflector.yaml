@@ -1,0 +1,57 @@
+# FAST active reflector (Tang, Wang & Wang 2003, ChJAA 3(5) §5): the side length of the hexagonal
+# spherical panels, each carried by a 3-PSS mechanism with a passive leg, against the RMS error of
+# fitting the 300 m paraboloid and the number of panels (= actuators) to cover the aperture.
+#   python -m optim run configs/fast_reflector.yaml
+#   python -m optim run configs/fast_reflector.yaml --set 'algorithm={name: nlp, n_levels: 10}'
+#   python -m optim analyze configs/fast_reflector.yaml --out results/fast_reflector/figures
+problem:
+  name: fast_reflector
+  parameters:
+    sphere_radius_m: 300.0          # K, the base sphere (FAST)
+    focal_ratio: 0.467              # f/K: eq (18); the text says 0.476, FAST as built 0.4611 (0.467 puts the
+                                    # 300 m rim on the sphere; the RMS changes by ≤ 3.5 % between the three)
+    aperture_diameter_m: 300.0      # panel centres over 0 ... 150 m of the meridian; the panel count's cap
+    edge_margin_m: 0.5              # M of eq (29): r = sl - M
+    # The paper's figures (Fig 7, Fig 9, §6) come out under the two readings below; the self-consistent
+    # model (the 2D arc where the 3-PSS puts it, eq 30) is arc_position: mechanism, edge_margin_to: corner,
+    # and puts the 2D error *below* the 1D (problems/fast_reflector/readings.py explains both).
+    edge_margin_to: side            # M to the hexagon's side ("to the reflector unit edge"): r = sqrt(3)/2 sl - M;
+                                    # corner: r = sl - M as eq (29) prints it
+    arc_position: through_supports  # 2D: the arc through the section's supports at +-r on the paraboloid, the
+                                    # closed region of Fig 5a / eq (36); mechanism: where the 3-PSS puts it
+    base_radius_ratio: 1.0          # R = r (eq 29)
+    link_length_ratio: 0.5          # r = 2l (eq 29); the fitting error hardly depends on l (≈ 1e-4 mm)
+    design_variables: [side_length_m]   # add edge_margin_m to optimise M too (then prefer error_span: panel)
+    support_deviation: meridian     # ΔK at the supports' meridian projections (the paper's planar §5); or spatial
+    error_span: supports            # 2D error between C_1 and C_2 (eq 36); or panel (the whole section)
+    panel_weighting: profile        # panel centres uniform along the meridian; or area (every panel of the cap)
+    input_error:                    # the composite RMS (eq 28, §5.2.3)
+      max_mm: 1.0                   # δz_max
+      model: worst_case             # per panel the worst of the 8 sign patterns; or all_equal (δz = [1, 1, 1] mm)
+    max_stroke_mm: 700.0            # actuator travel from the base sphere (the largest |ΔK| is 654 mm)
+    requirement_mm: 3.75            # 5 GHz: λ/16
+    requirement_measure: rms_2d_mm  # used by the meets_requirement constraint (off below)
+    panel_nodes: 24                 # Gauss-Legendre nodes over the panel centres
+    ray_nodes: 32                   # Gauss-Legendre nodes over a panel's section (2D error)
+    newton_iterations: 4            # forward kinematics (eq 8); 2 already reach 1e-12 m
+    fk_tolerance_m: 1.0e-9
+    smoothing_mm: 0.01              # the smooth |x| and max (bias <= 0.01 mm)
+    analysis_side_lengths_m: [4.0, 10.0, 0.25]   # rms.csv: start, stop, step
+  variables:
+    side_length_m: [4.0, 10.0]      # Figs 7 and 9
+  objectives: [rms_2d_mm, n_panels] # or rms_1d_mm, rms_1d_composite_mm, rms_2d_composite_mm
+  constraints:
+    actuator_stroke: true
+    forward_kinematics: true
+    meets_requirement: false        # true: requirement_measure <= requirement_mm
+  reference_design: {side_length_m: 7.5}   # §5.1.5: the paper reads 3.75 mm (1D) at 7.5 m
+
+algorithm:
+  name: nsga2
+  pop_size: 40
+  termination: {n_gen: 40}
+  seed: 1
+
+output:
+  root: results
+  progress_every: 10
