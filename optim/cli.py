@@ -295,14 +295,25 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from optim.sweep import SUMMARY_CSV, run_sweep
+    import signal
+
+    from optim.sweep import INTERRUPTED, NOT_RUN, SUMMARY_CSV, SweepInterrupted, run_sweep
 
     if args.scheduler and args.executor != "dask":
         raise InputError("--scheduler: needs --executor dask")
     if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers {args.workers}: expected a positive number")
     progress = None if args.quiet else (lambda line: print(line, file=sys.stderr, flush=True))
-    summary = run_sweep(args.sweep_file, args.out, args.executor, args.workers, args.scheduler, progress)
+    try:  # main() handles SIGINT and SIGTERM (optim.interrupts): the sweep stops its workers and writes summary.csv
+        summary = run_sweep(args.sweep_file, args.out, args.executor, args.workers, args.scheduler, progress)
+    except SweepInterrupted as stop:
+        counts = stop.summary["status"].value_counts()
+        finished = len(stop.summary) - counts.get(INTERRUPTED, 0) - counts.get(NOT_RUN, 0)
+        print(f"interrupted by {signal.Signals(stop.signum).name}: {finished} of {len(stop.summary)} cases finished, "
+              f"{counts.get(INTERRUPTED, 0)} interrupted, {counts.get(NOT_RUN, 0)} not run → "
+              f"{Path(stop.summary.attrs['directory']) / SUMMARY_CSV}; the same command again finishes the sweep",
+              file=sys.stderr)
+        return EXIT_INTERRUPTED
     failed = int((summary["status"] != "ok").sum())
     columns = [c for c in ("case", "status", "front_size", "hypervolume", "wall_time_s") if c in summary]
     print(summary[columns].to_string(index=False))

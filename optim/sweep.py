@@ -9,34 +9,69 @@ A sweep file::
     seeds: [1, 2, 3]
 
 Each case runs into its own directory ``<sweep dir>/<case name>`` (named by its overrides and seed)
-and is one row of ``summary.csv``. A case that fails is recorded with its one-line error and the
-others go on; running the sweep again skips the cases whose run directory is complete. The
-hypervolume column uses one normalisation and reference point for all successful cases
-(:mod:`optim.compare`), so rows can be compared with each other.
+and is one row of ``summary.csv``; its hypervolume column has one normalisation and reference point
+for all successful cases (:mod:`optim.compare`), so rows can be compared.
+
+**Before any case runs** the whole file is checked (empty grids, ``grid`` beside ``cases``, seeds
+≥ 0, the sweep's and the cases' names: single directory names) and every case's overrides are applied
+to the base config and validated with its problem (:func:`optim.assembly.assemble`, milliseconds a
+case): the first bad case is one line, exit 2.
+
+**Case directories; nothing is deleted.** An absent or empty directory is used. One that holds a
+run optim wrote for *this* case (its ``config.yaml`` is, byte for byte, the case's resolved config
+under the header recording its SHA-256, :func:`optim.results.config_file_text`) is skipped when
+completed and resumed from its checkpoint otherwise (exact, as ``run --resume``; with no checkpoint
+yet the run starts again, rewriting only optim's files). Anything else — a run of other settings
+(the sweep file or the base config changed since), an edited ``config.yaml``, files optim did not
+write — is left alone and refused before any case runs (exit 2, one line naming the directory: move
+it away or choose another ``--out``). :func:`run_case` checks again in the worker, so a Dask retry
+of a killed case resumes its own half-written directory.
+
+**Interrupts.** Ctrl-C or SIGTERM (handled by the CLI, :mod:`optim.interrupts`) cancel the pending
+cases, terminate the pool's workers (Dask: cancel the futures, close the LocalCluster), write
+summary.csv with each unfinished case ``interrupted`` (started: its directory resumes) or
+``not_run``, and raise :class:`SweepInterrupted` (the CLI: one line, exit 130); running the sweep
+again finishes it. Workers ignore SIGINT (a terminal's Ctrl-C reaches the process group): the sweep
+decides. **A worker that dies** (SIGKILL, the OOM killer) breaks a process pool for all its cases:
+the case it ran is failed ("worker process died (signal 9, SIGKILL)"), the pool is replaced and the
+others are submitted again. Dask retries a task whose worker died; a case whose workers all die fails.
 """
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 import json
+import math
+import os
 import re
-import shutil
+import signal
 import sys
 import time
-from collections.abc import Callable
+import uuid
+from collections import Counter
+from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import pandas as pd
 import yaml
-from pydantic import Field, ValidationError, model_validator
+from pydantic import Field, ValidationError
 
-from optim.config import override_strings, read_yaml
-from optim.errors import ConfigError, InputError
-from optim.results import atomic_write_text, is_completed, read_run_info
+from optim import interrupts
+from optim.config import override_strings, read_yaml_file
+from optim.errors import ConfigError, InputError, shown
+from optim.results import CONFIG_YAML, atomic_write_text, check_config_unedited, config_file_text, read_run_info
 from optim.schema import Int, StrictModel, describe_validation_error
 
 SUMMARY_CSV = "summary.csv"
+#: summary.csv's status of a case that started but did not finish (the sweep was stopped), and of one never started
+INTERRUPTED, NOT_RUN = "interrupted", "not_run"
+#: how long ``--scheduler`` is given to answer
+CONNECT_TIMEOUT = "10s"
+#: test hook (tests only, beside OPTIM_KILL_AT of :func:`optim.checkpoint.inject_fault`): with
+#: ``OPTIM_KILL_CASE=<case name>``, OPTIM_KILL_AT applies to that case's first run only, not to the other cases
+KILL_CASE = "OPTIM_KILL_CASE"
 
 
 class SweepConfig(StrictModel):
@@ -45,18 +80,17 @@ class SweepConfig(StrictModel):
     base: str = Field(description="the base config, relative to the sweep file")
     name: str | None = None
     set: dict[str, Any] = Field(default_factory=dict, description="overrides applied to every case")
-    grid: dict[str, list[Any]] | None = None
-    cases: list[dict[str, Any]] | None = None
-    seeds: list[Int] = Field(default_factory=lambda: [1], min_length=1)
+    grid: dict[str, Annotated[list[Any], Field(min_length=1)]] | None = None
+    cases: Annotated[list[dict[str, Any]], Field(min_length=1)] | None = None
+    seeds: Annotated[list[Annotated[Int, Field(ge=0)]], Field(min_length=1)] = Field(default_factory=lambda: [1])
 
-    @model_validator(mode="after")
-    def _one_design(self) -> SweepConfig:
-        if self.grid is not None and self.cases is not None:
-            raise ValueError("expected 'grid' or 'cases', not both")
-        for key, values in (self.grid or {}).items():
-            if not values:
-                raise ValueError(f"grid.{key} is empty; expected at least one value")
-        return self
+
+class SweepInterrupted(KeyboardInterrupt):
+    """The sweep was stopped by Ctrl-C or SIGTERM; summary.csv is written (``summary``, ``signum``)."""
+
+    def __init__(self, summary: pd.DataFrame, signum: int) -> None:
+        super().__init__(signum)
+        self.summary, self.signum = summary, signum
 
 
 def _value_text(value: Any) -> str:
@@ -70,8 +104,17 @@ def case_name(overrides: dict[str, Any], seed: int) -> str:
     return "-".join([*parts, f"seed={seed}"])
 
 
-def expand_cases(sweep: SweepConfig) -> list[tuple[str, dict[str, Any], int]]:
-    """(name, overrides, seed) of every case, in a fixed order."""
+def directory_name(name: str, where: str) -> str:
+    """``name`` if it is a single directory name (not empty, no ``/`` or ``\\``, not ``.``/``..``); else ConfigError."""
+    if (not name or name in (".", "..") or any(c in name for c in "/\\") or not name.isprintable()
+            or len(name.encode("utf-8", "surrogatepass")) > 255):
+        raise ConfigError(f"{where}: got {shown(name)}, expected a single directory name (not empty, no '/' or '\\', "
+                          "not '.' or '..', printable, at most 255 bytes)")
+    return name
+
+
+def expand_cases(sweep: SweepConfig, where: str = "sweep") -> list[tuple[str, dict[str, Any], int]]:
+    """(name, overrides, seed) of every case, in a fixed order; names checked (:func:`directory_name`)."""
     if sweep.grid:
         keys = list(sweep.grid)
         combos = [dict(zip(keys, values, strict=True)) for values in itertools.product(*sweep.grid.values())]
@@ -80,44 +123,136 @@ def expand_cases(sweep: SweepConfig) -> list[tuple[str, dict[str, Any], int]]:
     out = []
     for combo in combos:
         for seed in sweep.seeds:
-            out.append((case_name(combo, seed), combo, seed))
-    names = [c[0] for c in out]
-    for name in names:
-        if names.count(name) > 1:
-            raise InputError(f"sweep: two cases are both named '{name}'; make the overrides distinct")
+            name = directory_name(case_name(combo, seed), f"{where}: case name (from the overrides' keys and the seed)")
+            out.append((name, combo, seed))
+    twice = next((name for name, count in Counter(name for name, _, _ in out).items() if count > 1), None)
+    if twice is not None:
+        raise InputError(f"{where}: two cases are both named '{twice}'; make the overrides distinct")
     return out
 
 
 def load_sweep(path: Path) -> SweepConfig:
-    if not path.is_file():
-        raise ConfigError(f"{path}: no such sweep file")
+    raw = read_yaml_file(path, what="sweep")
+    raw = {} if raw is None else raw
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{path}: top level is a {type(raw).__name__}, expected a mapping with 'base'")
     try:
-        raw = read_yaml(path.read_text(encoding="utf-8")) or {}
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: malformed YAML: {str(exc).splitlines()[0]}") from None
-    try:
-        return SweepConfig.model_validate(raw)
+        sweep = SweepConfig.model_validate(raw)
     except ValidationError as exc:
-        raise ConfigError(describe_validation_error(exc, SweepConfig, path)) from None
+        raise ConfigError(describe_validation_error(exc, SweepConfig, path, raw=raw)) from None
+    if sweep.grid is not None and sweep.cases is not None:
+        raise ConfigError(f"{path}: cases: given beside grid, expected 'grid' or 'cases', not both")
+    if sweep.name is not None:
+        directory_name(sweep.name, f"{path}: name")
+    return sweep
+
+
+def case_overrides(overrides: dict[str, Any], seed: int) -> list[str]:
+    """The ``--set`` strings of a case (its overrides, with the sweep's ``set`` first, and its seed)."""
+    return [*override_strings(overrides), f"algorithm.seed={seed}"]
+
+
+def expected_config(loaded) -> str:
+    """The config.yaml a run of ``loaded`` writes (header and resolved config): how a case knows its own directory."""
+    from optim.runner import resolved_config_yaml, runnable_problem
+
+    return config_file_text(resolved_config_yaml(loaded, runnable_problem(loaded)))
+
+
+def validate_case(base: Path, overrides: dict[str, Any], seed: int, where: str) -> str:
+    """Apply a case's overrides to the base config and validate it with its problem; its :func:`expected_config`."""
+    from optim.assembly import assemble
+
+    try:
+        return expected_config(assemble(base, case_overrides(overrides, seed)))
+    except InputError as exc:
+        raise InputError(f"{where}: {exc.message}") from None
+    except Exception as exc:  # noqa: BLE001 - e.g. a user's problem class failing: still one line, before any case
+        raise InputError(f"{where}: {_one_line(exc)}") from exc
+
+
+#: what a case's directory holds (:func:`directory_state`)
+NEW, COMPLETED, UNFINISHED = "new", "completed", "unfinished"
+
+
+def directory_state(case_dir: Path, expected: str) -> str:
+    """:data:`NEW` (absent or empty), :data:`COMPLETED` or :data:`UNFINISHED` (a run of this case); InputError
+    for anything else, which is left as it is (see the module docstring)."""
+    keep = "; move it away or choose another --out to run the case (nothing is deleted)"
+    if not case_dir.exists():
+        return NEW
+    if not case_dir.is_dir():
+        raise InputError(f"{case_dir}: exists and is not a directory{keep}")
+    from optim.atomic import remove_orphans
+
+    remove_orphans(case_dir)  # temporary files of optim's own atomic writes, left by a killed writer
+    if not any(case_dir.iterdir()):
+        return NEW
+    config, wanted = case_dir / CONFIG_YAML, expected.encode("utf-8")
+    if not config.is_file():
+        raise InputError(f"{case_dir}: holds files optim did not write for this case (no {CONFIG_YAML}){keep}")
+    if config.stat().st_size == len(wanted) and config.read_bytes() == wanted:
+        return COMPLETED if (read_run_info(case_dir) or {}).get("status") == "completed" else UNFINISHED
+    try:  # not worth reading if far longer than any config optim writes
+        ours = config.stat().st_size < 16 * len(wanted) and check_config_unedited(case_dir) is None
+    except (InputError, UnicodeDecodeError):
+        ours = False
+    if not ours:
+        raise InputError(f"{case_dir}: its {CONFIG_YAML} was edited, or not written by this version of optim (no "
+                         f"matching sha256 header){keep}")
+    raise InputError(f"{case_dir}: holds a run of other settings (its {CONFIG_YAML} is not this case's: the sweep "
+                     f"file or the base config changed since it ran){keep}")
+
+
+def _one_line(exc: BaseException) -> str:
+    return f"{type(exc).__name__}: {(str(exc).strip().splitlines() or [''])[0]}".rstrip(": ")
+
+
+def _case_error(exc: BaseException) -> str:
+    """An error's one line: the message of an InputError or a RunStopped, an OSError's path and cause, or its type."""
+    from optim.os_errors import describe_os_error
+
+    if hasattr(exc, "message"):
+        return str(exc.message)
+    return describe_os_error(exc) if isinstance(exc, OSError) else _one_line(exc)
+
+
+@contextlib.contextmanager
+def _fault_scope(case: str, first_run: bool) -> Iterator[None]:
+    """The test hook :data:`KILL_CASE`: OPTIM_KILL_AT only for the named case's first run, counted from 0."""
+    saved = {key: os.environ.get(key) for key in ("OPTIM_KILL_AT", "_OPTIM_KILL_SEEN")}
+    if KILL_CASE in os.environ:
+        os.environ.pop("_OPTIM_KILL_SEEN", None)
+        if os.environ[KILL_CASE] != case or not first_run:
+            os.environ.pop("OPTIM_KILL_AT", None)
+    try:
+        yield
+    finally:
+        os.environ.update({key: value for key, value in saved.items() if value is not None})
 
 
 def run_case(base: str, overrides: dict[str, Any], seed: int, case_dir: str) -> dict[str, Any]:
-    """Run one case into ``case_dir``; never raises (a failure is a row with its error)."""
+    """Run one case into ``case_dir`` (new, or resumed when it holds an unfinished run of this case); never raises
+    (a failure is a row with its one-line error). Safe to call again for the same case (a Dask retry)."""
     from optim.assembly import assemble
     from optim.runner import execute_run
 
     started = time.time()
     row: dict[str, Any] = {"status": "ok", "error": "", "evaluations": 0, "front_size": 0}
     try:
-        loaded = assemble(base, [*override_strings(overrides), f"algorithm.seed={seed}"])
-        _, result, info = execute_run(loaded, Path(case_dir), None, False, started)
+        directory = Path(case_dir)
+        loaded = assemble(base, case_overrides(overrides, seed))
+        state = directory_state(directory, expected_config(loaded))
+        if state == COMPLETED:
+            return _finished_row(directory)
+        with _fault_scope(directory.name, first_run=state == NEW):
+            _, result, info = execute_run(loaded, directory if state == NEW else None, None, False, started,
+                                          resume=directory if state == UNFINISHED else None)
         row.update(evaluations=info["evaluations"], front_size=info["front_size"])
         if not result.success:
             row.update(status="failed", error=result.message)
-    except InputError as exc:
-        row.update(status="failed", error=exc.message)
     except Exception as exc:  # noqa: BLE001 - a sweep records any failure of one case and goes on
-        row.update(status="failed", error=f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}")
+        row.update(status="failed", error=_case_error(exc))
     row["wall_time_s"] = time.time() - started
     return row
 
@@ -128,86 +263,273 @@ def _finished_row(case_dir: Path) -> dict[str, Any]:
             "wall_time_s": info["wall_time_s"], "skipped": True}
 
 
+def _stopped_row(status: str, error: str = "") -> dict[str, Any]:
+    return {"status": status, "error": error, "evaluations": 0, "front_size": 0, "wall_time_s": float("nan")}
+
+
+def _died_row(how: str) -> dict[str, Any]:
+    return _stopped_row("failed", f"worker process died ({how}); running the sweep again resumes the case")
+
+
 def run_sweep(
     path: Path, out: Path | None = None, executor: str = "local", workers: int | None = None,
     scheduler: str | None = None, progress: Callable[[str], None] | None = None,
 ) -> pd.DataFrame:
-    """Run (or resume) a sweep; write and return its summary."""
+    """Run (or resume) a sweep; write and return its summary. InputError for bad input of any case, before any
+    case runs; :class:`SweepInterrupted` when Ctrl-C or SIGTERM stopped it (summary.csv written)."""
     path = Path(path)
     sweep = load_sweep(path)
     base = (path.parent / sweep.base).resolve()
     if not base.is_file():
         raise ConfigError(f"{path}: base: got '{sweep.base}', no such config ({base})")
     name = sweep.name or path.stem
+    if scheduler is not None:
+        check_scheduler(scheduler)
+    cases = expand_cases(sweep, str(path))
+    expected = {case: validate_case(base, {**sweep.set, **overrides}, seed, f"{path}: case {case}")
+                for case, overrides, seed in cases}
     out = Path(out) if out is not None else Path("results") / "sweeps" / name
-    out.mkdir(parents=True, exist_ok=True)
-    cases = expand_cases(sweep)
     rows: dict[str, dict[str, Any]] = {}
     pending = []
     for case, overrides, seed in cases:
-        case_dir = out / case
-        if is_completed(case_dir):
-            rows[case] = _finished_row(case_dir)
-            continue
-        if case_dir.exists():
-            shutil.rmtree(case_dir)  # an unfinished case of this sweep: start it again
-        pending.append((case, {**sweep.set, **overrides}, seed, str(case_dir)))
+        if directory_state(out / case, expected[case]) == COMPLETED:
+            rows[case] = _finished_row(out / case)
+        else:
+            pending.append((case, {**sweep.set, **overrides}, seed, str(out / case)))
     say = progress or (lambda line: None)
-    say(f"sweep {name}: {len(cases)} cases, {len(cases) - len(pending)} already finished, {len(pending)} to run "
-        f"({executor}) → {out}")
-    for done, (case, row) in enumerate(_execute(pending, str(base), executor, workers, scheduler), start=1):
-        rows[case] = row
-        say(f"[{done}/{len(pending)}] {case}: {row['status']} ({row['wall_time_s']:.1f} s)"
-            + (f" — {row['error']}" if row["error"] else ""))
+    stopped: int | None = None
+    runner: _LocalRunner | _DaskRunner | None = None
+    try:
+        runner = _DaskRunner(str(base), workers, scheduler) if executor == "dask" and pending else \
+            _LocalRunner(str(base), workers or 1)
+        out.mkdir(parents=True, exist_ok=True)
+        say(f"sweep {name}: {len(cases)} cases, {len(cases) - len(pending)} already finished, {len(pending)} to run "
+            f"({executor}) → {out}")
+        finished = runner.run(pending)
+        try:
+            for done, (case, row) in enumerate(finished, start=1):
+                rows[case] = row
+                took = "" if math.isnan(row["wall_time_s"]) else f" ({row['wall_time_s']:.1f} s)"
+                say(f"[{done}/{len(pending)}] {case}: {row['status']}{took}" + (f" — {row['error']}" if row["error"]
+                                                                                else ""))
+        finally:
+            finished.close()
+    except KeyboardInterrupt:
+        stopped = interrupts.requested() or signal.SIGINT
+    finally:
+        if runner is not None:
+            stopped = _unless_interrupted(runner.stop, stopped)
+    for case, _, _ in cases:
+        if case not in rows:
+            begun = (out / case).is_dir() and any((out / case).iterdir())
+            rows[case] = _stopped_row(INTERRUPTED if begun else NOT_RUN)
     summary = _summary(cases, rows, out)
-    atomic_write_text(out / SUMMARY_CSV, summary.to_csv(index=False, na_rep=""))
+    out.mkdir(parents=True, exist_ok=True)
+    text = summary.to_csv(index=False, na_rep="")
+    stopped = _unless_interrupted(lambda: atomic_write_text(out / SUMMARY_CSV, text), stopped)
     summary.attrs["directory"] = str(out)
+    if stopped is not None:
+        raise SweepInterrupted(summary, stopped)
     return summary
 
 
-def _execute(pending, base: str, executor: str, workers: int | None, scheduler: str | None):
-    """Yield (case, row) as cases finish."""
-    if not pending:
-        return
-    if executor == "dask":
-        yield from _execute_dask(pending, base, workers, scheduler)
-        return
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-
-    context = multiprocessing.get_context("spawn")  # CasADi's threads and fork do not mix
-    with ProcessPoolExecutor(max_workers=workers or 1, mp_context=context) as pool:
-        futures = {pool.submit(run_case, base, overrides, seed, case_dir): case
-                   for case, overrides, seed, case_dir in pending}
-        for future in as_completed(futures):
-            yield futures[future], future.result()
-
-
-def _execute_dask(pending, base: str, workers: int | None, scheduler: str | None):
+def _unless_interrupted(step: Callable[[], object], stopped: int | None) -> int | None:
+    """Do ``step``; should the first stop request arrive during it (the handler raises once), do it again."""
     try:
-        from dask.distributed import Client, LocalCluster, as_completed
-    except ImportError:
-        raise InputError("--executor dask: dask.distributed is not installed; "
-                         "pip install -e '.[dask]' (or 'dask[distributed]')") from None
-    cluster = None
-    if scheduler is None:
-        cluster = LocalCluster(n_workers=workers or 2, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
-        client = Client(cluster)
-    else:
-        try:
-            client = Client(scheduler, timeout="10s")
-        except OSError as exc:
-            raise InputError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
+        step()
+    except KeyboardInterrupt:
+        step()
+        return stopped or interrupts.requested() or signal.SIGINT
+    return stopped
+
+
+#: ``tcp://HOST:PORT``, ``tls://…``, ``HOST:PORT``, ``[IPv6]:PORT``
+_SCHEDULER = re.compile(r"(?:(?:tcp|tls|ucx|ws|wss)://)?(?:\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9](?:[A-Za-z0-9.-]*[A-Za-z0-9])?)"
+                        r":(?P<port>[0-9]{1,5})")
+
+
+def check_scheduler(address: str) -> None:
+    """InputError unless ``address`` looks like a Dask scheduler's address."""
+    match = _SCHEDULER.fullmatch(address)
+    if match is None or not 0 < int(match.group("port")) < 65536:
+        raise InputError(f"--scheduler {shown(address)}: expected a scheduler address like tcp://HOST:8786 or "
+                         "HOST:8786 (what `dask scheduler` prints)")
+
+
+# executors: run(pending) yields (case, row) as cases finish; stop() ends every worker (idempotent)
+_started = None  # in a pool worker: the queue on which it says which case it starts
+
+
+def _worker_start(started) -> None:
+    """Pool worker initializer: ignore SIGINT (the parent decides; it terminates workers), note the queue."""
+    global _started
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _started = started
+
+
+def _pool_case(base: str, overrides: dict[str, Any], seed: int, case_dir: str) -> dict[str, Any]:
+    _started.put((os.getpid(), Path(case_dir).name))
+    return run_case(base, overrides, seed, case_dir)
+
+
+@contextlib.contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    """SIGINT ignored within the block (a few milliseconds): processes started in it inherit that through exec."""
     try:
-        futures = {client.submit(run_case, base, overrides, seed, case_dir, pure=False, key=f"optim-{case}"): case
-                   for case, overrides, seed, case_dir in pending}
-        for future in as_completed(list(futures)):
-            yield futures[future], future.result()
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:  # not the main thread, whose handlers are not ours to change
+        previous = None
+    try:
+        yield
     finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
+
+
+class _LocalRunner:
+    """A spawn process pool (CasADi's threads and fork do not mix), replaced when a worker dies."""
+
+    def __init__(self, base: str, workers: int) -> None:
+        import multiprocessing
+
+        self.base, self.workers, self.context = base, workers, multiprocessing.get_context("spawn")
+        self.pool, self.futures, self.processes = None, {}, {}  # processes: pid → Process of the current pool
+
+    def _note_processes(self) -> None:  # ProcessPoolExecutor lists its workers only privately
+        self.processes.update(getattr(self.pool, "_processes", None) or {})
+
+    def run(self, pending):
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+        from concurrent.futures.process import BrokenProcessPool
+
+        queue, tries = list(pending), dict.fromkeys((job[0] for job in pending), 0)
+        while queue:
+            started = self.context.SimpleQueue()  # one per pool: a worker killed while writing to it spoils only it
+            self.pool = ProcessPoolExecutor(min(self.workers, len(queue)), mp_context=self.context,
+                                            initializer=_worker_start, initargs=(started,))
+            self.processes = {}
+            with _sigint_ignored():  # the workers start (in submit) ignoring it: no traceback before their initializer
+                self.futures = {self.pool.submit(_pool_case, self.base, *job[1:]): job for job in queue}
+            self._note_processes()
+            broken = []
+            for future in as_completed(self.futures):
+                job = self.futures[future]
+                try:
+                    row = future.result()
+                except BrokenProcessPool:
+                    broken.append(job)
+                    continue
+                except Exception as exc:  # noqa: BLE001 - e.g. a result that cannot be sent back: one failed case
+                    row = _stopped_row("failed", _one_line(exc))
+                yield job[0], row
+            self._note_processes()
+            self.pool.shutdown(wait=True)  # a broken pool has terminated and joined its workers by then
+            queue, ran = [], dict(started.get() for _ in iter(started.empty, True))  # pid → the last case it began
+            died = {ran[pid]: process.exitcode for pid, process in self.processes.items()
+                    if pid in ran and process.exitcode not in (None, 0, -signal.SIGTERM)}
+            for job in broken:
+                case = job[0]
+                tries[case] += 1
+                if case in died:
+                    yield case, _died_row(_exit_text(died[case]))
+                elif tries[case] == 3:  # pools died around it, the cause unknown: not again
+                    yield case, _died_row("a worker died each of the 3 times it was in the pool")
+                else:
+                    queue.append(job)  # terminated with the broken pool, or not started: again, in a new pool
+        self.pool = None
+
+    def stop(self) -> None:
+        if self.pool is None:
+            return
+        for future in self.futures:
+            future.cancel()
+        self._note_processes()
+        for process in self.processes.values():
+            if process.is_alive():
+                process.terminate()
+        for process in self.processes.values():
+            process.join(5)
+            if process.is_alive():  # SIGTERM ignored or blocked: SIGKILL
+                process.kill()
+                process.join()
+        self.pool.shutdown(wait=True, cancel_futures=True)
+        self.pool = None
+
+
+def _exit_text(code: int) -> str:
+    names = {int(s): s.name for s in signal.Signals}
+    return f"signal {-code}, {names.get(-code, 'unnamed')}" if code < 0 else f"exit code {code}"
+
+
+class _DaskRunner:
+    """A Dask client: of a LocalCluster it starts (``--workers``), or of ``--scheduler``'s cluster."""
+
+    def __init__(self, base: str, workers: int | None, scheduler: str | None) -> None:
+        try:
+            from dask.distributed import Client, LocalCluster
+        except ImportError:
+            raise InputError("--executor dask: dask.distributed is not installed; "
+                             "pip install -e '.[dask]' (or 'dask[distributed]')") from None
+        self.base, self.cluster, self.futures = base, None, {}
+        if scheduler is None:
+            self.cluster = LocalCluster(n_workers=workers or 2, threads_per_worker=1, processes=True,
+                                        dashboard_address=None)
+            self.client = Client(self.cluster)
+            self.client.register_plugin(_quiet_on_sigint(), name="optim-ignore-sigint")
+        else:
+            try:
+                self.client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+            except (OSError, ValueError, TypeError) as exc:
+                raise InputError(f"--scheduler {shown(scheduler)}: cannot connect ({_case_error(exc)}); is "
+                                 "`dask scheduler` running there?") from None
+
+    def run(self, pending):
+        from dask.distributed import KilledWorker, as_completed
+
+        token = uuid.uuid4().hex[:8]  # a task of an earlier, stopped sweep may still run under the same case
+        self.futures = {self.client.submit(run_case, self.base, overrides, seed, case_dir, pure=False,
+                                           key=f"optim-{case}-{token}"): case
+                        for case, overrides, seed, case_dir in pending}
+        for future in as_completed(list(self.futures)):
+            case = self.futures[future]
+            try:
+                row = future.result()
+            except KilledWorker:
+                row = _died_row("on every attempt Dask made")
+            except Exception as exc:  # noqa: BLE001 - one failed case, the others go on
+                row = _stopped_row("failed", _one_line(exc))
+            yield case, row
+
+    def stop(self) -> None:
+        if self.client is None:
+            return
+        with contextlib.suppress(Exception):
+            if self.cluster is None:  # another's cluster: its workers stay, our tasks go (a running one finishes)
+                self.client.cancel(list(self.futures), force=True)
+            else:  # ours: closing it ends the running cases, which is no news to log on every worker
+                self.client.run(_quiet_shutdown)
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+        self.client = self.cluster = None
+
+
+def _quiet_shutdown() -> None:
+    import logging
+
+    logging.getLogger("distributed.worker.state_machine").setLevel(logging.ERROR)  # "… ended with CancelledError"
+
+
+def _quiet_on_sigint():
+    """A Dask worker plugin: the LocalCluster's workers, in the sweep's process group, ignore a terminal's Ctrl-C
+    (as pool workers do), also when the nanny restarts one."""
+    from dask.distributed import WorkerPlugin
+
+    class IgnoreSigint(WorkerPlugin):
+        def setup(self, worker) -> None:  # noqa: ARG002 - the plugin's signature
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    return IgnoreSigint()
 
 
 def _summary(cases, rows: dict[str, dict[str, Any]], out: Path) -> pd.DataFrame:

@@ -127,14 +127,15 @@ def test_sweep_on_dask_equals_the_local_pool_and_resumes(tmp_path, capsys):
 
 
 def test_a_failing_case_is_recorded_and_the_others_finish(tmp_path):
-    """One case with an invalid population size fails with its message; the other case runs."""
-    path = sweep_file(tmp_path, grid=None, cases=[{"algorithm.pop_size": 2}, {"algorithm.pop_size": 12}],
-                      seeds=[1])
+    """A case that validates but finds nothing feasible (r_B2 ≤ r_P on, r_B2 ≥ 2000 mm) fails with its message; the
+    other case runs. (A case that does not validate stops the whole sweep first: tests/test_sweep_signals.py.)"""
+    infeasible = {"problem.constraints.r_B2_le_r_P": True, "problem.variables.r_B2_mm": [2000.0, 3000.0]}
+    path = sweep_file(tmp_path, grid=None, cases=[infeasible, {"algorithm.pop_size": 12}], seeds=[1])
     assert main(["sweep", str(path), "--out", str(tmp_path / "s"), "--quiet"]) == 1
     summary = pd.read_csv(tmp_path / "s" / "summary.csv").set_index("case")
-    assert summary.loc["pop_size=2-seed=1", "status"] == "failed"
-    assert "algorithm.pop_size: got 2, expected a number greater than or equal to 4" in \
-        summary.loc["pop_size=2-seed=1", "error"]
+    failed = "r_B2_le_r_P=true-r_B2_mm=2000.0_3000.0-seed=1"
+    assert summary.loc[failed, "status"] == "failed"
+    assert summary.loc[failed, "error"] == "no feasible design found; relax constraints or run longer"
     assert summary.loc["pop_size=12-seed=1", "status"] == "ok"
     assert (tmp_path / "s" / "pop_size=12-seed=1" / "pareto.csv").exists()
 
