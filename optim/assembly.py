@@ -13,6 +13,7 @@ the ``--set`` argument that supplied the value), the key path, the value and wha
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -82,6 +83,8 @@ def assemble_loaded(loaded: LoadedConfig) -> Assembled:
     """Build the problem of a validated config and check its solver against it."""
     problem = build_problem(loaded)
     check_compatible(loaded.config.algorithm, problem, loaded.path)
+    if loaded.note is not None:
+        print(loaded.note, file=sys.stderr)
     return Assembled(loaded, problem)
 
 

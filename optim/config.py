@@ -33,7 +33,6 @@ import json
 import os
 import re
 import stat
-import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -50,7 +49,16 @@ from pydantic import (
 from optim.algorithms import AlgorithmSettings, field_error, objective_mismatch
 from optim.errors import ARGUMENT_CHARACTERS, ConfigError, key_text, shown
 from optim.os_errors import describe_os_error
-from optim.schema import Bool, Bounds, Float, Int, StrictModel, describe_validation_error
+from optim.schema import (
+    DIRECTORY_NAME_RULE,
+    Bool,
+    Bounds,
+    Float,
+    Int,
+    StrictModel,
+    describe_validation_error,
+    is_directory_name,
+)
 
 #: the longest ``problem.name`` (a registered name or a ``module:Class`` path)
 MAX_PROBLEM_NAME = 200
@@ -94,6 +102,14 @@ class OutputSection(StrictModel):
     name: str | None = Field(default=None, description="sub-directory of root; default the config's stem")
     progress_every: Int = Field(default=10, ge=1, description="print progress every N generations")
 
+    @field_validator("name")
+    @classmethod
+    def _one_directory(cls, value: str | None) -> str | None:
+        # the run directory is root/name/run-…: a name with '/' or '..' would put it elsewhere
+        if value is not None and not is_directory_name(value):
+            raise ValueError(f"expected {DIRECTORY_NAME_RULE}")
+        return value
+
 
 class Config(StrictModel):
     """A whole run configuration."""
@@ -120,6 +136,8 @@ class LoadedConfig:
     path: Path
     raw: dict[str, Any]
     overrides: list[str] = field(default_factory=list)
+    #: the line to print once the config is known to be good (a packaged example read instead of a missing file)
+    note: str | None = None
 
     @property
     def run_name(self) -> str:
@@ -179,8 +197,9 @@ def load_config(path: str | Path, overrides: list[str] | None = None) -> LoadedC
     """Read, override and validate a config file (the problem's own parameters are the problem's to check).
 
     A relative ``configs/NAME.yaml`` that does not exist here but names a packaged example
-    (:mod:`optim.examples`) is read from the package instead, with a one-line note on stderr once
-    the config has validated (a note never precedes an error line).
+    (:mod:`optim.examples`) is read from the package instead; ``note`` then holds a one-line note,
+    which :func:`optim.assembly.assemble` prints once the problem is built (a note never precedes an
+    error line).
 
     Raises
     ------
@@ -205,8 +224,7 @@ def load_config(path: str | Path, overrides: list[str] | None = None) -> LoadedC
         raise ConfigError(f"{path}: top level is a {type(raw).__name__}, expected a mapping with "
                           "'problem' and 'algorithm'")
     loaded = validate_config(raw, path, overrides)
-    if note is not None:
-        print(note, file=sys.stderr)
+    loaded.note = note  # printed by optim.assembly once the problem is built, so never before an error line
     return loaded
 
 
@@ -227,7 +245,7 @@ def validate_config(raw: dict[str, Any], path: str | Path = "<config>",
 # Reading YAML, bounded: a hostile file gets one line, within a second and a few megabytes
 
 #: the largest config or sweep file read [bytes]; the environment variable below sets another
-MAX_CONFIG_BYTES = 1_048_576
+MAX_CONFIG_BYTES = 262_144  # 256 KiB: the examples are 2–4 kB; the worst 256 KiB of YAML parses in under 1 s and 60 MB
 MAX_BYTES_VARIABLE = "OPTIM_MAX_CONFIG_BYTES"
 #: the deepest nesting of lists and mappings (the example configs nest 5 deep; Python's recursion in
 #: copy, pydantic and repr is far beyond it)
@@ -460,7 +478,7 @@ def read_yaml_file(path: str | Path, what: str = "config") -> Any:
     """Read and parse a YAML file a user gave — a config, a sweep file — bounded in time and memory.
 
     Only a regular file is read (a directory, a FIFO, a device or a socket is refused without being
-    opened for reading, so that a FIFO cannot block), of at most :func:`max_config_bytes` bytes (1 MiB;
+    opened for reading, so that a FIFO cannot block), of at most :func:`max_config_bytes` bytes (256 KiB;
     ``OPTIM_MAX_CONFIG_BYTES`` sets another), as UTF-8, by libyaml's C parser where PyYAML has it, with the
     bounds of :func:`read_yaml` (nesting, values with aliases expanded, complex keys) and the config
     loader's rules (YAML 1.2 floats, no duplicate keys, no tags but YAML's own).

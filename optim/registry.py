@@ -11,7 +11,7 @@ from pathlib import Path
 
 from pydantic import BaseModel
 
-from optim.errors import ConfigError, ProblemDefinitionError, did_you_mean
+from optim.errors import ConfigError, ProblemDefinitionError, did_you_mean, shown
 from optim.problem import Problem
 
 #: short name → "module:Class". Importing is deferred so that `optim list` stays fast.
@@ -60,14 +60,14 @@ def resolve_problem_class(name: str, source: str = "<config>", search: Sequence[
     if target is None:
         if ":" not in name:
             raise ConfigError(
-                f"{source}: problem.name: got '{name}', expected a registered problem "
+                f"{source}: problem.name: got {shown(name)}, expected a registered problem "
                 f"({', '.join(repr(p) for p in PROBLEMS)}) or a 'module:Class' path{did_you_mean(name, PROBLEMS)}"
             )
         target = name
     module_name, _, class_name = target.partition(":")
     if not module_name or module_name.startswith(".") or not class_name:
         raise ConfigError(
-            f"{source}: problem.name: got '{name}', expected 'package.module:Class' with an absolute module path"
+            f"{source}: problem.name: got {shown(name)}, expected 'package.module:Class' with an absolute module path"
         )
     try:
         module = importlib.import_module(module_name) if name in PROBLEMS else _import_user_module(module_name, search)
@@ -76,15 +76,15 @@ def resolve_problem_class(name: str, source: str = "<config>", search: Sequence[
         if isinstance(exc, ModuleNotFoundError) and exc.name == module_name.split(".")[0]:
             where = "; looked in the working directory" + (" and in the config's directory" if search else "")
         raise ConfigError(
-            f"{source}: problem.name: got '{name}', module '{module_name}' does not import "
+            f"{source}: problem.name: got {shown(name)}, module '{module_name}' does not import "
             f"({type(exc).__name__}: {exc}{where})"
         ) from None
     cls = getattr(module, class_name, None)
     if cls is None:
-        raise ConfigError(f"{source}: problem.name: got '{name}', module '{module_name}' has no '{class_name}'")
+        raise ConfigError(f"{source}: problem.name: got {shown(name)}, module '{module_name}' has no '{class_name}'")
     if not (isinstance(cls, type) and issubclass(cls, Problem)):
         raise ConfigError(
-            f"{source}: problem.name: got '{name}', expected '{class_name}' in module '{module_name}' "
+            f"{source}: problem.name: got {shown(name)}, expected '{class_name}' in module '{module_name}' "
             "to be a subclass of optim.problem.Problem"
         )
     check_declarations(cls)

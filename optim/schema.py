@@ -297,3 +297,14 @@ def _models_in_list(candidates: list[Any]) -> list[type[BaseModel]]:
     for c in candidates:
         out.extend(_models_in(c))
     return out
+
+
+#: what a name that becomes one directory must be (``output.name``, a sweep's and its cases' names)
+DIRECTORY_NAME_RULE = ("a single directory name (not empty, no '/' or '\\', not '.' or '..', printable, "
+                       "at most 255 bytes)")
+
+
+def is_directory_name(name: str) -> bool:
+    """Whether ``name`` is one path component that stays where it is put (:data:`DIRECTORY_NAME_RULE`)."""
+    return (bool(name) and name not in (".", "..") and not any(c in name for c in "/\\") and name.isprintable()
+            and len(name.encode("utf-8", "surrogatepass")) <= 255)

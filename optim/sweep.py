@@ -62,7 +62,7 @@ from optim import interrupts
 from optim.config import override_strings, read_yaml_file
 from optim.errors import ConfigError, InputError, shown
 from optim.results import CONFIG_YAML, atomic_write_text, check_config_unedited, config_file_text, read_run_info
-from optim.schema import Int, StrictModel, describe_validation_error
+from optim.schema import DIRECTORY_NAME_RULE, Int, StrictModel, describe_validation_error, is_directory_name
 
 SUMMARY_CSV = "summary.csv"
 #: summary.csv's status of a case that started but did not finish (the sweep was stopped), and of one never started
@@ -106,10 +106,8 @@ def case_name(overrides: dict[str, Any], seed: int) -> str:
 
 def directory_name(name: str, where: str) -> str:
     """``name`` if it is a single directory name (not empty, no ``/`` or ``\\``, not ``.``/``..``); else ConfigError."""
-    if (not name or name in (".", "..") or any(c in name for c in "/\\") or not name.isprintable()
-            or len(name.encode("utf-8", "surrogatepass")) > 255):
-        raise ConfigError(f"{where}: got {shown(name)}, expected a single directory name (not empty, no '/' or '\\', "
-                          "not '.' or '..', printable, at most 255 bytes)")
+    if not is_directory_name(name):
+        raise ConfigError(f"{where}: got {shown(name)}, expected {DIRECTORY_NAME_RULE}")
     return name
 
 

@@ -44,6 +44,7 @@ from optim.problems.platform import (
 from pydantic import Field, field_validator
 
 from optim.batch import BatchFunction
+from optim.errors import shown
 from optim.problem import Objective, Problem
 from optim.schema import Float, Int, StrictModel
 
@@ -123,7 +124,7 @@ class GBTParameters(StrictModel):
     def _unique_names(cls, value: list[Configuration]) -> list[Configuration]:
         names = [c.name for c in value]
         if len(set(names)) != len(names):
-            raise ValueError(f"expected distinct configuration names, got {names}")
+            raise ValueError(f"expected distinct configuration names, got {shown(names)}")
         return value
 
 

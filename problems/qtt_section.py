@@ -50,7 +50,7 @@ from optim.problems.qtt import SI_SCALE, TABLE_3_DESIGN, VARIABLE_NAMES, QTTDime
 from pydantic import Field, model_validator
 
 from optim.algorithms import field_error
-from optim.errors import ConfigError, InputError
+from optim.errors import ConfigError, InputError, shown
 from optim.inputs import Struct
 from optim.ops import CASADI
 from optim.problem import Constraint, ModelProblem, Objective, Variable
@@ -148,7 +148,7 @@ def parse_design_from(text: str, source: str) -> dict[str, float]:
     row = 0
     if fragment:
         if not fragment.startswith("row=") or not fragment[4:].isdigit():
-            raise ConfigError(f"{where}: got '{text}', expected 'path/to/pareto.csv#row=N'")
+            raise ConfigError(f"{where}: got {shown(text)}, expected 'path/to/pareto.csv#row=N'")
         row = int(fragment[4:])
     try:
         frame = read_csv_table(Path(path_text), where)

@@ -1283,6 +1283,20 @@ configs/156_reflector_side_lengths_times_nodes.yaml:
   command: evaluate {file}
   error: '{file}: problem.parameters.analysis_side_lengths_m: got [4.0, 10.0, 0.005], expected at most 625 side lengths with panel_nodes 200 × ray_nodes 400 (side lengths × nodes ≤ 50000000); 4 to 10 m in steps of 0.005 m give 1201'
 
+configs/157_output_name_parent.yaml:
+  about: an output name that climbs out of output.root
+  base: qtt.yaml
+  set: {output.name: ../elsewhere}
+  command: run {file}
+  error: '{file}: output.name: got ''../elsewhere'', expected a single directory name (not empty, no ''/'' or ''\'', not ''.'' or ''..'', printable, at most 255 bytes)'
+
+configs/158_output_name_nested.yaml:
+  about: an output name with a slash, which would nest directories
+  base: qtt.yaml
+  set: {output.name: a/b}
+  command: run {file}
+  error: '{file}: output.name: got ''a/b'', expected a single directory name (not empty, no ''/'' or ''\'', not ''.'' or ''..'', printable, at most 255 bytes)'
+
 csv/043_underscore_digits.csv:
   command: evaluate {root}/configs/qtt.yaml --from-csv {file}
   error: '--from-csv {file}, row 0: h_B_mm: got ''1_280.37'', expected a number in ASCII digits, e.g. 2700, -0.5 or 2.7e3'
