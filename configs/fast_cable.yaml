@@ -61,6 +61,11 @@ problem:
     cabin_lower_height_m: -3.6
     upper_cable_twist_deg: -60.0        # B1 120° − A1 180°
     lower_cable_twist_deg: 0.0          # B4 240° − A4 240°
+  # a fixed box for the hypervolume (history.csv, run.json, compare): ideal → 0, nadir → 1, reference
+  # point 10 % beyond the nadir; every run of this config is measured alike, so runs compare by it
+  hypervolume_bounds:
+    ideal: {max_tension_kN: 80, min_tension_kN: 65}
+    nadir: {max_tension_kN: 230, min_tension_kN: 10}
 
 algorithm:
   name: nsga2

@@ -45,6 +45,11 @@ problem:
     forward_kinematics: true
     meets_requirement: false        # true: requirement_measure <= requirement_mm
   reference_design: {side_length_m: 7.5}   # §5.1.5: the paper reads 3.75 mm (1D) at 7.5 m
+  # a fixed box for the hypervolume (history.csv, run.json, compare): ideal → 0, nadir → 1, reference
+  # point 10 % beyond the nadir; every run of this config is measured alike, so runs compare by it
+  hypervolume_bounds:
+    ideal: {rms_2d_mm: 1, n_panels: 280}
+    nadir: {rms_2d_mm: 9, n_panels: 1850}
 
 algorithm:
   name: nsga2

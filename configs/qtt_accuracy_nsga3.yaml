@@ -64,6 +64,11 @@ problem:
     alpha_4_deg: 39.0
     alpha_5_deg: 58.6
     alpha_6_deg: 63.6
+  # a fixed box for the hypervolume (history.csv, run.json, compare): ideal → 0, nadir → 1, reference
+  # point 10 % beyond the nadir; every run of this config is measured alike, so runs compare by it
+  hypervolume_bounds:
+    ideal: {max_leg_force_kN: 15.5, rms_position_error_um: 8, rms_rotation_error_arcsec: 0.8}
+    nadir: {max_leg_force_kN: 45, rms_position_error_um: 40, rms_rotation_error_arcsec: 2.6}
 
 algorithm:
   name: nsga3

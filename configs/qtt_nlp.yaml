@@ -26,6 +26,11 @@ problem:
     alpha_4_deg: 39.0
     alpha_5_deg: 58.6
     alpha_6_deg: 63.6
+  # a fixed box for the hypervolume (history.csv, run.json, compare): ideal → 0, nadir → 1, reference
+  # point 10 % beyond the nadir; every run of this config is measured alike, so runs compare by it
+  hypervolume_bounds:
+    ideal: {max_leg_force_kN: 15.5, max_condition_number: 1.75, max_condition_number_frobenius: 1.05}
+    nadir: {max_leg_force_kN: 19.5, max_condition_number: 2.6, max_condition_number_frobenius: 1.3}
 
 algorithm:
   name: nlp

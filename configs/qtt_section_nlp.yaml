@@ -45,6 +45,11 @@ problem:
     d3_mm: [30.0, 150.0]
   objectives: [mean_stiffness_kN_per_mm, mass_kg]
   reference_design: {d1_mm: 75.72, d2_mm: 111.42, d3_mm: 88.31}   # §5.2.2
+  # a fixed box for the hypervolume (history.csv, run.json, compare): ideal → 0, nadir → 1, reference
+  # point 10 % beyond the nadir; every run of this config is measured alike, so runs compare by it
+  hypervolume_bounds:
+    ideal: {mean_stiffness_kN_per_mm: 2800, mass_kg: 150}
+    nadir: {mean_stiffness_kN_per_mm: 150, mass_kg: 2200}
 
 algorithm:
   name: nlp

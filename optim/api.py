@@ -155,21 +155,29 @@ def to_pymoo(problem: Problem):
 
 
 def compare_fronts(fronts: Sequence[str | Path], *, senses: Mapping[str, str] | None = None,
-                   reference: Sequence[float] | None = None, allow_partial: bool = False,
+                   reference: Sequence[float] | None = None, bounds: str | None = None,
+                   reference_set: str | Path | None = None, allow_partial: bool = False,
                    group_by: str | None = None) -> pd.DataFrame:
     """``optim compare`` as a table: one row per front (points, hypervolume, IGD+, ε+…), all normalised alike.
 
     ``fronts`` are run directories, pareto CSVs or directories of runs (groups); ``senses`` names the
-    objective columns of CSVs without a run.json (``{"f1": "min"}``). The full result (coverage, groups)
+    objective columns of CSVs without a run.json (``{"f1": "min"}``). ``reference``, ``bounds`` and
+    ``reference_set`` are compare's ``--reference``, ``--bounds`` and ``--reference-set``; the table's
+    ``attrs["normalisation"]`` says which normalisation applied. The full result (coverage, groups, A12)
     is :func:`optim.compare.compare`.
     """
     import numpy as np
 
-    from optim.compare import compare, load_fronts
+    from optim.compare import compare, load_fronts, load_reference_set, parse_bounds
 
-    loaded = load_fronts([Path(f) for f in fronts], dict(senses or {}), allow_partial, group_by)
-    result = compare(loaded, None if reference is None else np.asarray(reference, dtype=float))
-    return pd.DataFrame(result.rows)
+    given = dict(senses or {})
+    loaded = load_fronts([Path(f) for f in fronts], given, allow_partial, group_by)
+    result = compare(loaded, None if reference is None else np.asarray(reference, dtype=float),
+                     parse_bounds(bounds, loaded, given) if bounds else None,
+                     load_reference_set(Path(reference_set), loaded, given) if reference_set else None)
+    table = pd.DataFrame(result.rows)
+    table.attrs["normalisation"] = result.normalisation
+    return table
 
 
 __all__ = ["Progress", "RunResult", "assemble_config", "compare_fronts", "load_problem", "override_strings", "run",

@@ -66,6 +66,7 @@ def build_problem(loaded: LoadedConfig) -> Problem:
             objectives=section.objectives,
             constraints=section.constraints,
             reference_design=section.reference_design,
+            hypervolume_bounds=None if section.hypervolume_bounds is None else section.hypervolume_bounds.model_dump(),
             source=source,
         )
     except ConfigError as exc:

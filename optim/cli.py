@@ -21,7 +21,7 @@ import numpy as np
 from optim import interrupts
 from optim.atomic import json_text
 from optim.cli_parser import build_parser
-from optim.errors import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED, InputError
+from optim.errors import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED, InputError, parse_number, shown
 from optim.os_errors import RunStopped, describe_os_error
 
 
@@ -255,27 +255,52 @@ def compare_platforms(loaded, problem, design, other_path: str, out: Path) -> No
         print(f"  {metric:<{width}}  {first[metric]:>14.4g}  {second[metric]:>14.4g}")
 
 
+def _fronts_and_senses(args: argparse.Namespace, paths: list[Path], command: str) -> tuple[list[Path], dict[str, str]]:
+    """The fronts and the objectives' senses of ``compare``/``plot``: ``--minimize``/``--maximize`` accumulate over
+    repeated flags and comma lists; a value naming an existing file or directory is a front the flag took."""
+    paths = list(paths)
+    senses: dict[str, str] = {}
+    for values, sense in ((args.minimize, "min"), (args.maximize, "max")):
+        for value in values:
+            if Path(value).exists():
+                paths.append(Path(value))
+                continue
+            for name in (part.strip() for part in value.split(",")):
+                if not name:
+                    continue
+                if senses.get(name, sense) != sense:
+                    raise InputError(f"--minimize/--maximize: {shown(name)} is given both to minimise and to maximise")
+                senses[name] = sense
+    if not paths:
+        raise InputError(f"{command}: expected at least one run directory or front file (see optim {command} --help)")
+    return paths, senses
+
+
 def cmd_compare(args: argparse.Namespace) -> int:
-    from optim.compare import compare, format_table, hypervolume_of, load_fronts, regressions
+    from optim.compare import (
+        compare,
+        format_table,
+        hypervolume_of,
+        load_fronts,
+        load_reference_set,
+        parse_bounds,
+        regressions,
+    )
     from optim.results import atomic_write_text
 
     if args.fail_if_worse is not None and args.baseline is None:
         raise InputError("--fail-if-worse: needs --baseline LABEL")
-    both = sorted(set(args.minimize) & set(args.maximize))
-    if both:
-        raise InputError(f"--minimize/--maximize: '{both[0]}' is given both to minimise and to maximise")
-    senses = {**{n: "min" for n in args.minimize}, **{n: "max" for n in args.maximize}}
-    fronts = load_fronts(args.fronts, senses, args.allow_partial, args.group_by)
+    paths, senses = _fronts_and_senses(args, args.fronts, "compare")
+    fronts = load_fronts(paths, senses, args.allow_partial, args.group_by)
     reference = None
     if args.reference:
-        try:
-            reference = np.array([float(v) for v in args.reference.split(",")])
-        except ValueError:
-            raise InputError(f"--reference {args.reference}: expected numbers separated by commas") from None
+        reference = np.array([parse_number(v) for v in args.reference.split(",")], dtype=float)
         if reference.size != len(fronts[0].objectives):
             raise InputError(f"--reference {args.reference}: got {reference.size} values, expected "
                              f"{len(fronts[0].objectives)} ({', '.join(fronts[0].objectives)})")
-    result = compare(fronts, reference)
+    bounds = parse_bounds(args.bounds, fronts, senses) if args.bounds else None
+    reference_set = load_reference_set(args.reference_set, fronts, senses) if args.reference_set else None
+    result = compare(fronts, reference, bounds, reference_set, args.alpha)
     if args.baseline is not None:
         hypervolume_of(result, args.baseline)  # an unknown baseline is bad input, before any output
     if args.csv:
@@ -323,48 +348,97 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 def cmd_plot(args: argparse.Namespace) -> int:
     import pandas as pd
-    import yaml
 
-    from optim.compare import load_fronts
-    from optim.plotting import convergence_figure, parallel_coordinates_figure, pareto_figure, save_figure
+    from optim.compare import load_fronts, recorded_bounds
+    from optim.plotting import axis_label, pareto_figure, save_figure
+    from optim.results import PARETO_CSV, read_run_info
 
-    for run in args.runs:
-        if not run.is_dir() or not (run / "pareto.csv").is_file():
-            raise InputError(f"{run}: not a run directory (no pareto.csv)")
-    fronts = load_fronts(list(args.runs), {}, args.allow_partial)
-    out = args.out or args.runs[0]
+    paths, senses = _fronts_and_senses(args, args.runs, "plot")
+    fronts = load_fronts(paths, senses, args.allow_partial)
+    out = args.out or _new_plot_directory()
     out.mkdir(parents=True, exist_ok=True)
-    written = []
-    fig = pareto_figure([(f.label, f.F) for f in fronts], fronts[0].objectives, fronts[0].senses)
-    save_figure(fig, out / "pareto.png")
-    written.append(out / "pareto.png")
+    runs = [p if p.is_dir() else p.parent for p in paths]
+    runs = [r for r in runs if (r / PARETO_CSV).is_file() and read_run_info(r) is not None]
+    described = {o["name"]: o for r in runs for o in (read_run_info(r) or {}).get("objectives", [])
+                 if isinstance(o, dict) and "name" in o}
+    first = fronts[0]
+    labels = [axis_label(n, s, described.get(n, {}).get("description"), described.get(n, {}).get("unit"))
+              for n, s in zip(first.objectives, first.senses, strict=True)]
+    written = save_figure(pareto_figure([(f.label, f.F) for f in fronts], first.objectives, first.senses, labels),
+                          out / "pareto.png", formats=args.format)
+    for run in runs:
+        written += _parallel_coordinates(run, out, first.objectives[0], labels[0], args.format)
     histories = []
-    for run, front in zip(args.runs, fronts, strict=True):
-        config = yaml.safe_load((run / "config.yaml").read_text(encoding="utf-8")) if (run / "config.yaml").exists() \
-            else {}
-        bounds = (config.get("problem") or {}).get("variables") or {}
-        table = pd.read_csv(run / "pareto.csv")
-        names = [n for n in bounds if n in table.columns]
-        if names and len(table):
-            X = table[names].to_numpy(float)
-            lower = np.array([bounds[n][0] for n in names], float)
-            upper = np.array([bounds[n][1] for n in names], float)
-            fig = parallel_coordinates_figure(X, names, lower, upper, front.F[:, 0], front.objectives[0])
-            path = out / f"parallel_{front.label}.png"
-            save_figure(fig, path)
-            written.append(path)
+    for run in runs:
         history = pd.read_csv(run / "history.csv") if (run / "history.csv").exists() else pd.DataFrame()
-        if {"generation", "hypervolume"} <= set(history.columns):
-            histories.append((front.label, history["generation"].to_numpy(), history["hypervolume"].to_numpy()))
+        if {"generation", "evaluations", "hypervolume"} <= set(history.columns):
+            histories.append((run.name, history, recorded_bounds(run)))
     if histories:
-        fig = convergence_figure(histories)
-        save_figure(fig, out / "convergence.png")
-        written.append(out / "convergence.png")
+        written += _convergence(histories, out, args.x, args.format)
     for path in written:
         print(f"wrote {path}")
     print("problem-specific figures (leg forces, stiffness maps, RMS curves, tensions, error sensitivities): "
           "`optim analyze CONFIG`")
     return EXIT_OK
+
+
+def _new_plot_directory() -> Path:
+    """``results/plots/plot-<time>`` (``-2``, ``-3``… if taken): a figure of several runs belongs to none of them."""
+    base = Path("results") / "plots" / time.strftime("plot-%Y%m%d-%H%M%S")
+    candidate, k = base, 1
+    while candidate.exists():
+        k += 1
+        candidate = base.with_name(f"{base.name}-{k}")
+    return candidate
+
+
+def _parallel_coordinates(run: Path, out: Path, colour_by: str, colour_label: str, formats) -> list[Path]:
+    """parallel_<run>: the run's front in its design variables, each within its bounds (from config.yaml)."""
+    import pandas as pd
+
+    from optim.config import read_yaml_file
+    from optim.plotting import parallel_coordinates_figure, save_figure
+
+    config = read_yaml_file(run / "config.yaml") if (run / "config.yaml").is_file() else {}
+    bounds = ((config or {}).get("problem") or {}).get("variables") or {}
+    table = pd.read_csv(run / "pareto.csv")
+    names = [n for n in bounds if n in table.columns]
+    if not names or not len(table) or colour_by not in table.columns:
+        return []
+    lower = np.array([bounds[n][0] for n in names], float)
+    upper = np.array([bounds[n][1] for n in names], float)
+    figure = parallel_coordinates_figure(table[names].to_numpy(float), names, lower, upper,
+                                         table[colour_by].to_numpy(float), colour_label)
+    return save_figure(figure, out / f"parallel_{run.name}.png", formats=formats)
+
+
+def _convergence(histories, out: Path, x: str, formats) -> list[Path]:
+    """convergence.png and convergence.csv: each run's hypervolume against its budget, on one normalisation if the
+    runs share their problem.hypervolume_bounds (else each is its own, and the figure says so)."""
+    import pandas as pd
+
+    from optim.atomic import atomic_write_text
+    from optim.plotting import convergence_figure, save_figure
+
+    bounds = [b for _, _, b in histories]
+    if all(b is not None and b == bounds[0] for b in bounds):
+        normalisation = "problem.hypervolume_bounds, the same for every run"
+    elif len(histories) == 1:
+        normalisation = "the run's own: its generations' union"
+    else:
+        normalisation = "each run's own union: heights not comparable"
+        print("note: plot: the runs record different (or no) problem.hypervolume_bounds, so each convergence curve "
+              "is normalised by its own run and their heights cannot be compared; give the config "
+              "problem.hypervolume_bounds", file=sys.stderr)
+    column = "evaluations" if x == "evaluations" else "generation"
+    figure = convergence_figure([(name, h[column].to_numpy(), h["hypervolume"].to_numpy()) for name, h, _ in histories],
+                                xlabel=x, normalisation=normalisation)
+    written = save_figure(figure, out / "convergence.png", formats=formats)
+    table = pd.concat([pd.DataFrame({"run": name, "generation": h["generation"], "evaluations": h["evaluations"],
+                                     "hypervolume": h["hypervolume"], "normalisation": normalisation})
+                       for name, h, _ in histories])
+    atomic_write_text(out / "convergence.csv", table.to_csv(index=False))
+    return [*written, out / "convergence.csv"]
 
 
 def cmd_bench(args: argparse.Namespace) -> int:

@@ -58,6 +58,34 @@ def reference_point(text: str) -> str:
     return text
 
 
+def add_sense_flags(parser: argparse.ArgumentParser) -> None:
+    """``--minimize``/``--maximize NAME…`` of ``compare`` and ``plot`` (read by ``optim.cli``)."""
+    for flag, sense in (("--minimize", "minimise"), ("--maximize", "maximise")):
+        parser.add_argument(flag, nargs="+", action="extend", default=[], metavar="NAME",
+                            help=f"objective columns to {sense} (for CSVs without a run.json); repeat the flag, "
+                                 "list several, or separate them by commas; a value that names an existing file "
+                                 "or directory is taken as a front")
+
+
+def figure_formats(text: str) -> tuple[str, ...]:
+    """``--format png,svg``: figure formats of :data:`optim.plotting.FIGURE_FORMATS`."""
+    from optim.plotting import FIGURE_FORMATS as known
+
+    formats = tuple(dict.fromkeys(part.strip().lower() for part in text.split(",")))
+    if not formats or any(f not in known for f in formats):
+        raise argparse.ArgumentTypeError(f"got {shown(text)}, expected formats among {', '.join(known)} separated by "
+                                         "commas")
+    return formats
+
+
+def probability(text: str) -> float:
+    """``--alpha A``: a significance level, strictly between 0 and 1."""
+    number = parse_number(text)
+    if number is None or not 0.0 < number < 1.0:
+        raise argparse.ArgumentTypeError(f"got {shown(text)}, expected a probability between 0 and 1")
+    return number
+
+
 class VersionAction(argparse.Action):
     """``--version``: optim's version and the libraries that change its numbers (imported only when asked)."""
 
@@ -136,17 +164,29 @@ def build_parser() -> argparse.ArgumentParser:
 
     cmp = sub.add_parser("compare", help="quality indicators of Pareto fronts side by side",
                          description="Hypervolume, IGD+, additive epsilon and coverage of fronts, all normalised the "
-                                     "same way (the union's ideal and nadir; reference point 10 % beyond the nadir). "
-                                     "A directory of run directories is a group (e.g. seeds): median, spread and a "
-                                     "rank-sum test between groups.")
-    cmp.add_argument("fronts", nargs="+", type=Path, metavar="RUN_OR_CSV",
-                     help="run directories, pareto CSV files, or directories of run directories (groups)")
-    cmp.add_argument("--minimize", nargs="+", default=[], metavar="NAME",
-                     help="objective columns to minimise (for CSVs without a run.json)")
-    cmp.add_argument("--maximize", nargs="+", default=[], metavar="NAME",
-                     help="objective columns to maximise (for CSVs without a run.json)")
+                                     "same way, printed with the normalisation used: --bounds if given, else the "
+                                     "runs' own problem.hypervolume_bounds if they all record the same, else the "
+                                     "union's ideal and nadir (which changes with what is compared). The reference "
+                                     "point is 10 % beyond the nadir; --reference gives a fixed one in the "
+                                     "objectives' units, and the hypervolume on the raw values. A directory of run "
+                                     "directories is a group (e.g. seeds): median, spread, the A12 effect size and "
+                                     "a rank-sum test where the group sizes can reach --alpha.")
+    cmp.add_argument("fronts", nargs="*", type=Path, metavar="RUN_OR_CSV",
+                     help="run directories, pareto CSV files (or files of numbers without a header, columns f1…fk), "
+                          "or directories of run directories (groups)")
+    add_sense_flags(cmp)
     cmp.add_argument("--reference", metavar="V,V,…", type=reference_point,
-                     help="hypervolume reference point in the objectives' units (finite numbers)")
+                     help="a fixed hypervolume reference point in the objectives' units (finite numbers): the "
+                          "hypervolume is then the raw values' (with --bounds: normalised like the fronts)")
+    cmp.add_argument("--bounds", metavar="IDEAL:NADIR",
+                     help="fixed normalisation: the ideal and the nadir in the objectives' units "
+                          "(e.g. 15,1.5:25,4), a run directory (its problem.hypervolume_bounds) or a front file "
+                          "(its best and worst values)")
+    cmp.add_argument("--reference-set", type=Path, metavar="FILE",
+                     help="a known or best-known front to measure IGD+ and eps+ to (default: the union's "
+                          "non-dominated points)")
+    cmp.add_argument("--alpha", type=probability, default=0.05, metavar="A",
+                     help="significance level of the rank-sum test between groups (default 0.05)")
     cmp.add_argument("--json", action="store_true", help="print the results as one JSON object")
     cmp.add_argument("--csv", type=Path, metavar="FILE", help="also write the per-front table as CSV")
     cmp.add_argument("--baseline", metavar="LABEL", help="front or group the others are judged against")
@@ -178,11 +218,21 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--quiet", action="store_true", help="no progress lines")
 
     pl = sub.add_parser("plot", help="Pareto front, parallel coordinates and convergence figures of runs",
-                        description="PNG figures of one or more run directories: the fronts overlaid "
-                                    "(pareto.png), the design variables of each front (parallel_<run>.png) and "
-                                    "the hypervolume per generation (convergence.png).")
-    pl.add_argument("runs", nargs="+", type=Path, metavar="RUN", help="run directories")
-    pl.add_argument("--out", type=Path, metavar="DIR", help="where the PNGs go (default: the first run's directory)")
+                        description="Figures of run directories or front CSVs: the fronts overlaid (pareto.png), the "
+                                    "design variables of each run's front (parallel_<run>.png) and the hypervolume "
+                                    "against evaluations of each run (convergence.png, its data in "
+                                    "convergence.csv), on one normalisation when the runs share their "
+                                    "problem.hypervolume_bounds. Written to a new directory; never into a run's.")
+    pl.add_argument("runs", nargs="*", type=Path, metavar="RUN_OR_CSV",
+                    help="run directories or pareto CSV files (as compare takes them)")
+    add_sense_flags(pl)
+    pl.add_argument("--out", type=Path, metavar="DIR",
+                    help="where the figures go (default: a new results/plots/plot-<time>)")
+    pl.add_argument("--x", choices=["evaluations", "generations"], default="evaluations",
+                    help="the convergence figure's budget axis (default evaluations: runs of other population "
+                         "sizes on a common budget)")
+    pl.add_argument("--format", type=figure_formats, default=("png",), metavar="png,svg,pdf",
+                    help="figure formats, separated by commas (default png)")
     pl.add_argument("--allow-partial", action="store_true", help="plot runs that were interrupted")
 
     be = sub.add_parser("bench", help="evaluation speed against its baselines, as ratios (BENCHMARKS.md)",

@@ -1,13 +1,25 @@
-"""Comparing Pareto fronts: one normalisation, one reference point, the same indicators every time.
+"""Comparing Pareto fronts: indicators that are properties of a front, and statistics that say what they can.
 
 Fronts come from run directories (``pareto.csv`` with ``run.json`` for the objectives' senses), from
-CSV files (senses from ``--minimize``/``--maximize`` or a ``run.json`` beside the file), or from a
-directory of run directories (a *group*, e.g. the seeds of one setting). All fronts are put in
-minimisation form and normalised by the ideal and nadir of the union's non-dominated points; the
-hypervolume reference point is 1.1 in every normalised objective (10 % beyond the union's nadir)
-unless one is given. IGD+ and the additive ε-indicator are measured to the union's non-dominated
-set; coverage C(A, B) between every pair. For groups: median and interquartile range per group and
-a two-sided Mann–Whitney rank-sum test of the hypervolumes between groups.
+CSV files (senses from ``--minimize``/``--maximize`` or a ``run.json`` beside the file; a file of
+numbers without a header, as moocore and jMetal write, has the columns ``f1…fk``, minimised unless
+``--maximize`` names one), or from a directory of run directories (a *group*, e.g. the seeds of one
+setting). All fronts are put in minimisation form. Which normalisation applies is printed with the
+results (:class:`Normalisation`), and is the first of:
+
+1. ``--bounds`` (ideal and nadir, or a run directory or front file that gives them): fixed;
+2. the runs' own ``problem.hypervolume_bounds`` (run.json), when every front is a run that records the
+   same bounds: fixed by their config, the very numbers of their history.csv;
+3. the union's ideal and nadir (its non-dominated points): depends on what is compared together.
+
+Normalised objectives run from 0 (ideal) to 1 (nadir), and the hypervolume's reference point is 1.1
+in each (10 % beyond the nadir). With ``--reference`` (in the objectives' units) and no ``--bounds``
+the hypervolume is instead that of the raw values against that point (moocore's, in the product of
+the objectives' units): a property of the front alone, the same in every invocation. IGD+ and the
+additive ε-indicator are measured, normalised, to ``--reference-set`` when given, else to the union's
+non-dominated set; coverage C(A, B) between every pair. For groups: median and interquartile range,
+the Vargha–Delaney A12 of the hypervolumes and the exact rank-sum test where the group sizes can
+reach the significance level (:mod:`optim.statistics`).
 """
 
 from __future__ import annotations
@@ -18,14 +30,13 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from optim import indicators
-from optim.errors import InputError, key_text, names_text, shown
+from optim import indicators, statistics
+from optim.errors import InputError, key_text, names_text, parse_number, shown
+from optim.indicators import REFERENCE_MARGIN
 from optim.pareto import non_dominated_mask, sense_signs
 from optim.results import PARETO_CSV, UNREADABLE, read_run_info
-from optim.tables import numeric_columns, read_csv_table
+from optim.tables import numeric_columns, read_front_table
 
-#: normalised hypervolume reference point: 10 % beyond the union's nadir
-REFERENCE_MARGIN = 1.1
 #: the largest allowed drop of a regression gate [%]: a hypervolume cannot fall by more
 MAX_PERCENT = 100.0
 
@@ -40,6 +51,18 @@ class Front:
     objectives: list[str]
     senses: list[str]
     F: NDArray[np.float64]
+    #: the run's ``problem.hypervolume_bounds`` (ideal, nadir; natural sense, in ``objectives``' order), if recorded
+    bounds: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+
+
+@dataclass
+class Normalisation:
+    """How the fronts were scaled: ideal → 0 and nadir → 1 (minimisation form), and where that came from."""
+
+    kind: str  #: "bounds" (--bounds), "runs" (the runs' problem.hypervolume_bounds) or "union"
+    ideal: NDArray[np.float64]
+    nadir: NDArray[np.float64]
+    description: str
 
 
 @dataclass
@@ -50,6 +73,9 @@ class Comparison:
     reference_point: NDArray[np.float64]  # natural units
     ideal: NDArray[np.float64]
     nadir: NDArray[np.float64]
+    normalisation: str = ""
+    hypervolume: str = ""  #: what the hypervolume column is (normalised, or raw against --reference)
+    indicators_to: str = ""  #: what IGD+ and ε+ are measured to
     rows: list[dict[str, object]] = field(default_factory=list)
     coverage: dict[str, dict[str, float]] = field(default_factory=dict)
     groups: list[dict[str, object]] = field(default_factory=list)
@@ -59,7 +85,8 @@ class Comparison:
         return {
             "objectives": self.fronts[0].objectives, "senses": self.fronts[0].senses,
             "reference_point": self.reference_point.tolist(), "ideal": self.ideal.tolist(),
-            "nadir": self.nadir.tolist(), "normalisation": "union ideal → 0, union nadir → 1; reference at 1.1",
+            "nadir": self.nadir.tolist(), "normalisation": self.normalisation, "hypervolume": self.hypervolume,
+            "indicators_to": self.indicators_to,
             "fronts": self.rows, "coverage": self.coverage, "groups": self.groups, "rank_sum_tests": self.tests,
         }
 
@@ -69,6 +96,19 @@ def _senses_from_run(run_dir: Path) -> dict[str, str] | None:
     if info is None or info is UNREADABLE:
         return None
     return {o["name"]: o["sense"] for o in info.get("objectives", [])}
+
+
+def recorded_bounds(run_dir: Path) -> dict[str, tuple[float, float]] | None:
+    """A run's ``problem.hypervolume_bounds`` from its run.json, {objective: (ideal, nadir)}, or None."""
+    info = read_run_info(run_dir)
+    if info is None or info is UNREADABLE or not isinstance(info.get("hypervolume_bounds"), dict):
+        return None
+    try:
+        names = [o["name"] for o in info["objectives"]]
+        ideal, nadir = info["hypervolume_bounds"]["ideal"], info["hypervolume_bounds"]["nadir"]
+        return {name: (float(ideal[k]), float(nadir[k])) for k, name in enumerate(names)}
+    except (KeyError, IndexError, TypeError, ValueError):
+        return None
 
 
 def _senses_from_config(config_yaml: Path) -> dict[str, str]:
@@ -95,8 +135,9 @@ def _run_status(run_dir: Path) -> str:
 
 
 def load_front(path: Path, group: str, senses: dict[str, str], allow_partial: bool = False) -> Front:
-    """A front from a run directory or a CSV file."""
+    """A front from a run directory or a CSV file (with a header, or numbers only: columns ``f1…fk``)."""
     path = Path(path)
+    bounds = None
     if path.is_dir():
         csv = path / PARETO_CSV
         if not csv.is_file():
@@ -105,20 +146,27 @@ def load_front(path: Path, group: str, senses: dict[str, str], allow_partial: bo
         if status != "ok" and not allow_partial:
             raise InputError(f"{path}: run is {status}; its front may be partial (use --allow-partial to compare it)")
         run_senses = _senses_from_run(path) or _senses_from_config(path / "config.yaml")
+        bounds = recorded_bounds(path)
         label = path.name
     else:
         csv = path
         run_senses = _senses_from_run(path.parent) or {}
+        bounds = recorded_bounds(path.parent) if path.name == PARETO_CSV else None
         label = path.stem if path.name != PARETO_CSV else path.parent.name
-    frame = read_csv_table(csv, str(csv))
+    frame, headerless = read_front_table(csv, str(csv))
     known = {**run_senses, **senses}
+    if headerless:  # moocore's and jMetal's convention: every objective minimised
+        known = {**{c: "min" for c in frame.columns}, **senses}
     objectives = [c for c in frame.columns if c in known]
     if not objectives:
         raise InputError(f"{csv}: no objective columns known; give their senses with --minimize/--maximize NAME "
                          f"(columns: {names_text(frame.columns)})")
     F = numeric_columns(frame, objectives, str(csv), "objectives")
-    return Front(label=label, group=group, source=csv, objectives=objectives,
-                 senses=[known[o] for o in objectives], F=F)
+    front = Front(label=label, group=group, source=csv, objectives=objectives,
+                  senses=[known[o] for o in objectives], F=F)
+    if bounds is not None and set(bounds) == set(objectives):
+        front.bounds = (np.array([bounds[o][0] for o in objectives]), np.array([bounds[o][1] for o in objectives]))
+    return front
 
 
 def load_fronts(paths: list[Path], senses: dict[str, str], allow_partial: bool = False,
@@ -169,46 +217,88 @@ def load_fronts(paths: list[Path], senses: dict[str, str], allow_partial: bool =
         order = [front.objectives.index(o) for o in first.objectives]
         front.F, front.objectives = front.F[:, order], list(first.objectives)
         front.senses = [front.senses[k] for k in order]
+        if front.bounds is not None:
+            front.bounds = (front.bounds[0][order], front.bounds[1][order])
         if front.senses != first.senses:
             raise InputError(f"{front.source}: objective senses {front.senses} differ from {first.senses}")
     return fronts
 
 
-def compare(fronts: list[Front], reference: NDArray[np.float64] | None = None) -> Comparison:
-    """Indicators of every front, groups and pairwise tests (see the module docstring)."""
+def choose_normalisation(fronts: list[Front], bounds: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+                         ) -> Normalisation:
+    """The normalisation of the module docstring: ``bounds`` (natural sense), the runs' recorded bounds, or the
+    union's."""
     signs = sense_signs(fronts[0].senses)
+    if bounds is not None:
+        ideal, nadir = (np.asarray(b, dtype=float) * signs for b in bounds)
+        return Normalisation("bounds", ideal, nadir, "fixed by --bounds: ideal → 0, nadir → 1")
+    recorded = [f.bounds for f in fronts]
+    if all(b is not None for b in recorded) and all(
+            np.array_equal(b[0], recorded[0][0]) and np.array_equal(b[1], recorded[0][1]) for b in recorded):
+        ideal, nadir = (b * signs for b in recorded[0])
+        return Normalisation("runs", ideal, nadir, "fixed by the runs' problem.hypervolume_bounds (run.json): "
+                                                   "ideal → 0, nadir → 1, as their history.csv")
+    ideal, nadir = indicators.normalisation([f.F * signs for f in fronts])
+    return Normalisation("union", ideal, nadir, "by the union of these fronts (its ideal → 0, its nadir → 1): "
+                                                "changes with what is compared; give --bounds or --reference for "
+                                                "a fixed one")
+
+
+def compare(fronts: list[Front], reference: NDArray[np.float64] | None = None,
+            bounds: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
+            reference_set: NDArray[np.float64] | None = None, alpha: float = statistics.ALPHA) -> Comparison:
+    """Indicators of every front, groups and pairwise tests (see the module docstring).
+
+    ``reference`` (natural units) alone gives the raw hypervolume against it; with ``bounds`` (ideal, nadir in
+    natural units) it is normalised like the fronts. ``reference_set`` (natural units) is what IGD+ and ε+ measure
+    to instead of the union's non-dominated points.
+    """
+    signs = sense_signs(fronts[0].senses)
+    names = fronts[0].objectives
     minimised = [f.F * signs for f in fronts]
-    ideal, nadir = indicators.normalisation(minimised)
+    norm = choose_normalisation(fronts, bounds)
+    ideal, nadir = norm.ideal, norm.nadir
+    if np.any(nadir <= ideal):
+        raise InputError(f"--bounds: the nadir must be worse than the ideal in every objective ({names_text(names)})")
     normalised = [indicators.normalise(m, ideal, nadir) for m in minimised]
+    raw = reference is not None and bounds is None
     if reference is None:
         ref_normalised = np.full(len(signs), REFERENCE_MARGIN)
     else:
         reference = np.asarray(reference, float)
         if reference.shape != (len(signs),) or not np.all(np.isfinite(reference)):
             raise InputError(f"reference point: got {shown(reference.tolist())}, expected {len(signs)} finite numbers "
-                             f"({names_text(fronts[0].objectives)})")
+                             f"({names_text(names)})")
         ref_normalised = indicators.normalise(reference * signs, ideal, nadir)
-    union = np.vstack(normalised)
-    union = union[non_dominated_mask(union)]
-    result = Comparison(fronts=fronts, reference_point=(ideal + ref_normalised * (nadir - ideal)) * signs,
-                        ideal=ideal * signs, nadir=nadir * signs)
-    for front, points in zip(fronts, normalised, strict=True):
+    if reference_set is None:
+        union = np.vstack(normalised)
+        target, indicators_to = union[non_dominated_mask(union)], "the union's non-dominated points"
+    else:
+        target = indicators.normalise(np.asarray(reference_set, float) * signs, ideal, nadir)
+        target, indicators_to = target[non_dominated_mask(target)], f"--reference-set ({len(target)} points)"
+    result = Comparison(
+        fronts=fronts, ideal=ideal * signs, nadir=nadir * signs, normalisation=norm.description,
+        reference_point=reference if raw else (ideal + ref_normalised * (nadir - ideal)) * signs,
+        hypervolume=("raw: the objectives' values against --reference, in the product of their units" if raw else
+                     "normalised: the volume the front dominates in the normalised objectives, up to the reference "
+                     "point"),
+        indicators_to=indicators_to)
+    for front, points, F_min in zip(fronts, normalised, minimised, strict=True):
         result.rows.append({
             "label": front.label, "group": front.group, "source": str(front.source), "points": int(len(points)),
-            "hypervolume": indicators.hypervolume(points, ref_normalised),
-            "igd_plus": indicators.igd_plus(points, union),
-            "epsilon_additive": indicators.epsilon_additive(points, union),
+            "hypervolume": (indicators.hypervolume(F_min, reference * signs) if raw
+                            else indicators.hypervolume(points, ref_normalised)),
+            "igd_plus": indicators.igd_plus(points, target),
+            "epsilon_additive": indicators.epsilon_additive(points, target),
         })
     for a, pa in zip(fronts, normalised, strict=True):
         result.coverage[a.label] = {b.label: indicators.coverage(pa, pb)
                                     for b, pb in zip(fronts, normalised, strict=True) if b is not a}
-    _group_statistics(result)
+    _group_statistics(result, alpha)
     return result
 
 
-def _group_statistics(result: Comparison) -> None:
-    from scipy.stats import mannwhitneyu
-
+def _group_statistics(result: Comparison, alpha: float) -> None:
     groups: dict[str, list[dict[str, object]]] = {}
     for row in result.rows:
         groups.setdefault(str(row["group"]), []).append(row)
@@ -226,9 +316,57 @@ def _group_statistics(result: Comparison) -> None:
         for b in names[i + 1:]:
             ha = [float(r["hypervolume"]) for r in groups[a]]
             hb = [float(r["hypervolume"]) for r in groups[b]]
-            if len(ha) > 1 and len(hb) > 1:
-                test = mannwhitneyu(ha, hb, alternative="two-sided")
-                result.tests.append({"a": a, "b": b, "statistic": float(test.statistic), "p_value": float(test.pvalue)})
+            result.tests.append({"a": a, "b": b, **statistics.rank_sum(ha, hb, alpha)})
+
+
+def _front_in_order(path: Path, fronts: list[Front], senses: dict[str, str], what: str) -> NDArray[np.float64]:
+    """The objectives of the front file or run ``path`` in ``fronts``' order (natural sense)."""
+    other = load_front(path, "", {**dict(zip(fronts[0].objectives, fronts[0].senses, strict=True)), **senses},
+                       allow_partial=True)
+    numbered = [f"f{k + 1}" for k in range(len(fronts[0].objectives))]
+    if other.objectives == numbered:  # numbers only: the objectives in order, in their natural sense
+        return other.F
+    missing = [o for o in fronts[0].objectives if o not in other.objectives]
+    if missing:
+        raise InputError(f"{what} {path}: no column {names_text(missing)}; expected the objectives "
+                         f"{names_text(fronts[0].objectives)}")
+    return other.F[:, [other.objectives.index(o) for o in fronts[0].objectives]]
+
+
+def parse_bounds(text: str, fronts: list[Front], senses: dict[str, str]
+                 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``--bounds``: ``I,I,…:N,N,…`` (ideal and nadir in the objectives' units), a run directory (its
+    ``problem.hypervolume_bounds``), or a front file (its best and worst value of each objective)."""
+    names, signs = fronts[0].objectives, sense_signs(fronts[0].senses)
+    path = Path(text)
+    if path.is_dir() and (path / PARETO_CSV).is_file():
+        recorded = recorded_bounds(path)
+        if recorded is None or set(recorded) != set(names):
+            raise InputError(f"--bounds {key_text(text)}: the run records no problem.hypervolume_bounds for "
+                             f"{names_text(names)}")
+        return np.array([recorded[n][0] for n in names]), np.array([recorded[n][1] for n in names])
+    if path.is_file():
+        F = _front_in_order(path, fronts, senses, "--bounds")
+        best, worst = (F * signs).min(axis=0) * signs, (F * signs).max(axis=0) * signs
+        return best, worst
+    parts = text.split(":")
+    values = [[parse_number(v) for v in part.split(",")] for part in parts]
+    if len(parts) != 2 or any(len(v) != len(names) or any(x is None for x in v) for v in values):
+        raise InputError(f"--bounds: got {shown(text)}, expected IDEAL:NADIR ({len(names)} numbers each, separated by "
+                         f"commas, for {names_text(names)}), a run directory or a front file")
+    ideal, nadir = (np.array(v, dtype=float) for v in values)
+    if not (np.all(np.isfinite(ideal)) and np.all(np.isfinite(nadir)) and np.all(ideal * signs < nadir * signs)):
+        raise InputError(f"--bounds: got {shown(text)}, expected finite values with each ideal better than its nadir "
+                         f"({', '.join(f'{n} {s}' for n, s in zip(names, fronts[0].senses, strict=True))})")
+    return ideal, nadir
+
+
+def load_reference_set(path: Path, fronts: list[Front], senses: dict[str, str]) -> NDArray[np.float64]:
+    """``--reference-set FILE``: a known or best-known front (CSV with the objectives' columns, or numbers only
+    in their order), natural sense."""
+    if not Path(path).exists():
+        raise InputError(f"--reference-set {path}: no such file")
+    return _front_in_order(Path(path), fronts, senses, "--reference-set")
 
 
 def hypervolume_of(result: Comparison, label: str) -> float:
@@ -260,8 +398,12 @@ def format_table(result: Comparison) -> str:
     """The terminal table."""
     names = result.fronts[0].objectives
     lines = ["objectives: " + ", ".join(f"{n} ({s})" for n, s in zip(names, result.fronts[0].senses, strict=True)),
-             "reference point: " + ", ".join(f"{n}={v:.6g}" for n, v in zip(names, result.reference_point,
-                                                                             strict=True)),
+             f"normalisation: {result.normalisation}",
+             "  ideal: " + ", ".join(f"{n}={v:.6g}" for n, v in zip(names, result.ideal, strict=True))
+             + "; nadir: " + ", ".join(f"{n}={v:.6g}" for n, v in zip(names, result.nadir, strict=True)),
+             f"hypervolume: {result.hypervolume}; reference point: "
+             + ", ".join(f"{n}={v:.6g}" for n, v in zip(names, result.reference_point, strict=True)),
+             f"IGD+ and eps+ to {result.indicators_to}",
              ""]
     width = max(12, *(len(str(r["label"])) for r in result.rows))
     lines.append(f"{'front':<{width}}  {'points':>6}  {'hypervolume':>11}  {'IGD+':>9}  {'eps+':>9}")
@@ -282,5 +424,11 @@ def format_table(result: Comparison) -> str:
             lines.append(f"{g['group']:<{width}}  {g['runs']:>4}  {g['hypervolume_median']:>10.6f}  "
                          f"{g['hypervolume_iqr']:>8.5f}  {g['igd_plus_median']:>9.5f}")
         for t in result.tests:
-            lines.append(f"rank-sum {t['a']} vs {t['b']}: U = {t['statistic']:g}, p = {t['p_value']:.3g}")
+            effect = f"A12 = {t['a12']:.2f} ({t['effect']})"
+            if t["p_value"] is None:
+                lines.append(f"{t['a']} vs {t['b']}: {effect}; {t['note']}")
+            else:
+                verdict = "significant" if t["significant"] else "not significant"
+                lines.append(f"{t['a']} vs {t['b']}: {effect}; rank-sum U = {t['statistic']:g}, p = "
+                             f"{t['p_value']:.3g} ({verdict} at {t['alpha']:g}){'; ' + t['note'] if t['note'] else ''}")
     return "\n".join(lines)

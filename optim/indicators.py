@@ -16,6 +16,9 @@ from numpy.typing import NDArray
 
 from optim.pareto import non_dominated_mask
 
+#: the normalised hypervolume reference point: 10 % of the range beyond the nadir in every objective
+REFERENCE_MARGIN = 1.1
+
 
 def normalisation(fronts: Sequence[NDArray[np.float64]]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Ideal and nadir of the union of the fronts' non-dominated points (minimisation form)."""
@@ -35,6 +38,12 @@ def hypervolume(front: NDArray[np.float64], reference: NDArray[np.float64]) -> f
     front = np.asarray(front, dtype=float)
     inside = front[np.all(front < reference, axis=1)] if len(front) else front
     return float(moocore.hypervolume(inside, ref=reference)) if len(inside) else 0.0
+
+
+def bounded_hypervolume(front: NDArray[np.float64], ideal: NDArray[np.float64], nadir: NDArray[np.float64]) -> float:
+    """Hypervolume of ``front`` normalised by fixed bounds (ideal → 0, nadir → 1), reference point at
+    :data:`REFERENCE_MARGIN`: what ``compare`` reports for the front under the same bounds."""
+    return hypervolume(normalise(front, ideal, nadir), np.full(len(ideal), REFERENCE_MARGIN))
 
 
 def igd_plus(front: NDArray[np.float64], reference_set: NDArray[np.float64]) -> float:

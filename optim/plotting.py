@@ -8,6 +8,7 @@ label, so that none hides another); the generic figures of ``plot``.
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -162,9 +163,10 @@ def leg_forces_comparison_figure(path: Path, elevations: NDArray[np.float64], fo
 def axis_label(name: str, sense: str, description: str | None = None, unit: str | None = None) -> str:
     """An objective's axis label: its description and unit when known (``largest leg force [kN], min``),
     else its column name, with the sense."""
+    text = f"{name}, {sense}"
     if description:
-        return f"{description} [{unit}], {sense}" if unit and unit != "1" else f"{description}, {sense}"
-    return f"{name}, {sense}"
+        text = f"{description} [{unit}], {sense}" if unit and unit != "1" else f"{description}, {sense}"
+    return textwrap.fill(text, 48)  # a long description on two lines, not a figure stretched to fit it
 
 
 def pareto_figure(fronts: Sequence[tuple[str, NDArray[np.float64]]], names: Sequence[str], senses: Sequence[str],
@@ -243,7 +245,7 @@ def convergence_figure(histories: Sequence[tuple[str, NDArray[np.float64], NDArr
         ax.plot(budget, hypervolume, linestyle=LINE_STYLES[index % len(LINE_STYLES)], linewidth=1.6,
                 marker=MARKERS[index % len(MARKERS)], markevery=max(1, len(budget) // 10), markersize=4, label=label)
     ax.set_xlabel(xlabel)
-    ax.set_ylabel(f"hypervolume ({normalisation})")
+    ax.set_ylabel(textwrap.fill(f"hypervolume ({normalisation})", 48))
     ax.grid(True, alpha=0.3)
     legend_outside(ax)
     ax.set_title("Convergence")

@@ -190,6 +190,7 @@ class Problem(ABC):
         objectives: Sequence[str] | None = None,
         constraints: Mapping[str, bool] | None = None,
         reference_design: Mapping[str, float] | None = None,
+        hypervolume_bounds: Mapping[str, Mapping[str, float]] | None = None,
         source: str = "<problem>",
     ) -> None:
         self.source = source
@@ -246,7 +247,50 @@ class Problem(ABC):
         if reference_design is not None:
             self.reference_design = self.check_design(reference_design, f"{source}: problem.reference_design",
                                                       check_bounds=False)
+        #: (ideal, nadir) of the objectives in natural sense, fixed by the config: every run of it normalises its
+        #: hypervolume alike (history.csv, run.json, ``compare``), so runs can be compared; None = per run
+        self.hypervolume_bounds: tuple[np.ndarray, np.ndarray] | None = None
+        #: why :attr:`hypervolume_bounds` is None although the config gives some (run.json says it)
+        self.hypervolume_bounds_note: str | None = None
+        if hypervolume_bounds is not None:
+            self.hypervolume_bounds = self._checked_hypervolume_bounds(hypervolume_bounds)
         self.check_setup()
+
+    def _checked_hypervolume_bounds(self, given: Mapping[str, Mapping[str, float]]
+                                    ) -> tuple[np.ndarray, np.ndarray] | None:
+        """``problem.hypervolume_bounds`` as (ideal, nadir) arrays of the active objectives, or None (with
+        :attr:`hypervolume_bounds_note` saying why) when it does not bound every active objective.
+
+        It may bound any of the problem's objectives, so that one config serves objective sets chosen by
+        ``--set``; each bound must be finite with the ideal better than the nadir in the objective's sense.
+        """
+        where = f"{self.source}: problem.hypervolume_bounds"
+        declared = {o.name: o for o in self.all_objectives}
+        ideal, nadir = dict(given.get("ideal") or {}), dict(given.get("nadir") or {})
+        for corner, values in (("ideal", ideal), ("nadir", nadir)):
+            for name in values:
+                if name not in declared:
+                    raise ConfigError(f"{where}.{corner}.{key_text(name)}: unknown objective of problem '{self.name}'"
+                                      f"{did_you_mean(name, declared)} (objectives: {', '.join(declared)})")
+        if set(ideal) != set(nadir):
+            odd = sorted(set(ideal) ^ set(nadir))[0]
+            raise ConfigError(f"{where}: {odd} has {'an ideal' if odd in ideal else 'a nadir'} but no "
+                              f"{'nadir' if odd in ideal else 'ideal'}; expected both for each objective bounded")
+        for name in ideal:
+            sense = declared[name].sense
+            low, high = float(ideal[name]), float(nadir[name])
+            better = low < high if sense == "min" else low > high
+            if not (np.isfinite(low) and np.isfinite(high) and better):
+                raise ConfigError(f"{where}: {name}: got ideal {low:g}, nadir {high:g}, expected finite values with "
+                                  f"the ideal {'below' if sense == 'min' else 'above'} the nadir (the objective is "
+                                  f"{sense}imised)")
+        unbounded = [n for n in self.objective_names if n not in ideal]
+        if unbounded:
+            self.hypervolume_bounds_note = (f"problem.hypervolume_bounds gives no bounds for {', '.join(unbounded)}, "
+                                            "so the hypervolume is normalised per run")
+            return None
+        return (np.array([float(ideal[n]) for n in self.objective_names]),
+                np.array([float(nadir[n]) for n in self.objective_names]))
 
     # -- declarations (override where they depend on the parameters) --------------------------
 

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from optim.errors import InputError, finite_number, key_text
+from optim.errors import InputError, finite_number, key_text, parse_number
 
 
 def read_csv_table(path: Path, label: str) -> pd.DataFrame:
@@ -54,6 +54,38 @@ def read_csv_table(path: Path, label: str) -> pd.DataFrame:
                 "expected every row as long as the header"
             )
     return pd.DataFrame(rows[1:], columns=header)
+
+
+def _fields(line: str) -> list[str]:
+    """A line of a headerless numeric file: fields separated by commas, or else by spaces and tabs."""
+    return [f.strip() for f in line.split(",")] if "," in line else line.split()
+
+
+def read_front_table(path: Path, label: str) -> tuple[pd.DataFrame, bool]:
+    """A front's table and whether it had no header.
+
+    A file whose first non-blank line is all numbers (moocore's and jMetal's fronts: whitespace- or
+    comma-separated, no header) is read with the columns ``f1…fk``; any other file as a CSV with a
+    header (:func:`read_csv_table`).
+    """
+    path = Path(path)
+    if path.is_file():
+        try:
+            with path.open(encoding="utf-8-sig") as handle:
+                first = next((line for line in handle if line.strip()), "")
+        except UnicodeDecodeError:
+            first = ""
+        fields = _fields(first)
+        if fields and all(parse_number(f) is not None for f in fields):
+            lines = [(n, _fields(line)) for n, line in enumerate(path.read_text(encoding="utf-8-sig").splitlines())
+                     if line.strip()]
+            width = len(lines[0][1])
+            for n, row in lines:
+                if len(row) != width:
+                    raise InputError(f"{label}: line {n + 1} has {len(row)} numbers, the first has {width}; expected "
+                                     "every line of a headerless front as long as the first")
+            return pd.DataFrame([row for _, row in lines], columns=[f"f{k + 1}" for k in range(width)]), True
+    return read_csv_table(path, label), False
 
 
 def numeric_columns(

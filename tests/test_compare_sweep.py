@@ -96,7 +96,8 @@ def test_compare_matches_objectives_by_name_and_refuses_mismatches(tmp_path, cap
 
 
 def sweep_file(tmp_path: Path, **extra) -> Path:
-    content = {"base": str(QTT), "set": {"algorithm.termination.n_gen": 3},
+    # 3 generations stay outside qtt.yaml's hypervolume_bounds (hypervolume 0); the union normalisation ranks them
+    content = {"base": str(QTT), "set": {"algorithm.termination.n_gen": 3, "problem.hypervolume_bounds": None},
                "grid": {"algorithm.pop_size": [12, 16]}, "seeds": [1, 2], **extra}
     path = tmp_path / "short.yaml"
     path.write_text(yaml.safe_dump(content))
@@ -156,7 +157,7 @@ def test_plot_figures_have_the_expected_series(tmp_path):
 
 
 def test_plot_command_writes_the_pngs(tmp_path, capsys):
-    """`plot RUN RUN` writes pareto.png, one parallel-coordinates figure per run and convergence.png."""
+    """`plot RUN RUN` writes pareto.png, one parallel-coordinates figure per run, convergence.png and its data."""
     runs = []
     for seed in (1, 2):
         out = tmp_path / f"r{seed}"
@@ -165,5 +166,5 @@ def test_plot_command_writes_the_pngs(tmp_path, capsys):
         runs.append(str(out))
     assert main(["plot", *runs, "--out", str(tmp_path / "plots")]) == 0
     names = sorted(p.name for p in (tmp_path / "plots").iterdir())
-    assert names == ["convergence.png", "parallel_r1.png", "parallel_r2.png", "pareto.png"]
-    assert all((tmp_path / "plots" / n).stat().st_size > 5000 for n in names)
+    assert names == ["convergence.csv", "convergence.png", "parallel_r1.png", "parallel_r2.png", "pareto.png"]
+    assert all((tmp_path / "plots" / n).stat().st_size > 5000 for n in names if n.endswith(".png"))

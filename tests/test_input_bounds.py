@@ -26,7 +26,7 @@ from helpers import cli_error
 from optim.problems.platform import MAX_POSES, PlatformWorkspace
 from pydantic import ValidationError, model_validator
 
-from optim import config as config_module
+from optim import yaml_reader as config_module
 from optim.algorithms import (
     MAX_GENERATIONS,
     MAX_IPOPT_ITERATIONS,
@@ -36,19 +36,7 @@ from optim.algorithms import (
     Termination,
 )
 from optim.compare import Front, compare, regressions
-from optim.config import (
-    MAX_BYTES_VARIABLE,
-    MAX_CONFIG_BYTES,
-    MAX_YAML_DEPTH,
-    MAX_YAML_NODES,
-    REWORD_CHARACTERS,
-    ConfigLoader,
-    PythonConfigLoader,
-    YAMLLimitError,
-    override_strings,
-    read_yaml,
-    read_yaml_file,
-)
+from optim.config import override_strings
 from optim.errors import (
     SHOWN_CHARACTERS,
     ConfigError,
@@ -60,6 +48,18 @@ from optim.errors import (
     shown,
 )
 from optim.schema import StrictModel, describe_validation_error
+from optim.yaml_reader import (
+    MAX_BYTES_VARIABLE,
+    MAX_CONFIG_BYTES,
+    MAX_YAML_DEPTH,
+    MAX_YAML_NODES,
+    REWORD_CHARACTERS,
+    ConfigLoader,
+    PythonConfigLoader,
+    YAMLLimitError,
+    read_yaml,
+    read_yaml_file,
+)
 
 REPO = Path(__file__).resolve().parents[1]
 QTT_YAML = REPO / "configs" / "qtt.yaml"
@@ -229,7 +229,7 @@ def test_complex_key_is_refused_with_its_position(text, what, column):
     """A list or mapping as a key (a TypeError 'unhashable type' before), also through an alias."""
     with pytest.raises(YAMLLimitError) as refused:
         read_yaml(text)
-    assert config_module._yaml_problem(refused.value).endswith(
+    assert config_module.yaml_problem(refused.value).endswith(
         f"column {column}: got {what} as a mapping key, expected a key that is a name or a number")
 
 

@@ -29,6 +29,7 @@ from scipy.stats import qmc
 from optim import interrupts
 from optim.algorithms import IpoptSettings, NLPSettings
 from optim.checkpoint import Checkpoint
+from optim.indicators import bounded_hypervolume
 from optim.pareto import sense_signs
 from optim.problem import Problem
 from optim.solvers.base import Progress, ProgressCallback, Result, pareto_set
@@ -306,6 +307,16 @@ def solve_nlp(problem: Problem, settings: NLPSettings, progress: ProgressCallbac
     return _result(problem, solutions, history, totals, cache, partial=partial, resumed=steps.replayed)
 
 
+def _bounded_hypervolume(problem: Problem, F: NDArray[np.float64]) -> dict[str, object]:
+    """run.json's hypervolume of the front under the config's ``problem.hypervolume_bounds`` (none without)."""
+    if problem.hypervolume_bounds is None:
+        return {}
+    signs = sense_signs([o.sense for o in problem.objectives])
+    ideal, nadir = problem.hypervolume_bounds
+    return {"hypervolume": bounded_hypervolume(F * signs, ideal * signs, nadir * signs),
+            "hypervolume_bounds": {"ideal": ideal.tolist(), "nadir": nadir.tolist()}}
+
+
 class _NoAnchor(Exception):
     """No starting point gave a feasible individual optimum."""
 
@@ -334,5 +345,5 @@ def _result(problem, solutions, history, totals, cache, *, partial: bool, failed
             "nlp_build": cache.build_seconds,
         },
         extra={"epsilon_levels": len(levels), "levels_solve_succeeded": succeeded,
-               "resumed_after_subproblems": resumed},
+               "resumed_after_subproblems": resumed, **_bounded_hypervolume(problem, F)},
     )

@@ -45,6 +45,7 @@ from optim.algorithms import (
     check_objectives,
 )
 from optim.checkpoint import Checkpoint, inject_fault
+from optim.indicators import REFERENCE_MARGIN, bounded_hypervolume
 from optim.pareto import non_dominated_mask, normalised_hypervolume, reference_point, sense_signs
 from optim.problem import Problem
 from optim.pymoo_problem import UNDEFINED_OBJECTIVE, PymooAdapter
@@ -225,6 +226,44 @@ def _save_state(checkpoint: Checkpoint, algorithm, adapter: PymooAdapter, histor
     })
 
 
+def _hypervolume_record(problem: Problem, history: list[dict[str, float]], fronts: list[np.ndarray],
+                        signs: np.ndarray) -> dict[str, object]:
+    """Each generation's hypervolume (into ``history``) on one normalisation; what run.json says of it.
+
+    With ``problem.hypervolume_bounds`` the normalisation is the config's, fixed (ideal → 0, nadir → 1,
+    reference point at 1.1, as ``compare``), so runs of one config can be compared by it; otherwise
+    it is the run's own: the box between the ideal of every generation's front and a reference point
+    10 % beyond their nadir (1 = the whole box), comparable within the run only.
+    """
+    if problem.hypervolume_bounds is not None:
+        ideal, nadir = (corner * signs for corner in problem.hypervolume_bounds)
+        for row, front in zip(history, fronts, strict=True):
+            row["hypervolume"] = bounded_hypervolume(front, ideal, nadir)
+        reference = ideal + REFERENCE_MARGIN * (nadir - ideal)
+        return {
+            "hypervolume_reference_point": (reference * signs).tolist(),
+            "hypervolume_ideal_point": (ideal * signs).tolist(),
+            "hypervolume_bounds": {"ideal": (ideal * signs).tolist(), "nadir": (nadir * signs).tolist()},
+            "hypervolume_normalisation": "problem.hypervolume_bounds (fixed by the config): ideal → 0, nadir → 1, "
+                                         "reference point at 1.1, as `optim compare`",
+            "hypervolume": history[-1]["hypervolume"] if history else None,
+        }
+    ref = reference_point(fronts)
+    ideal = np.min(np.vstack([f for f in fronts if len(f)]), axis=0) if ref is not None else None
+    for row, front in zip(history, fronts, strict=True):
+        row["hypervolume"] = normalised_hypervolume(front, ideal, ref) if ref is not None else 0.0
+    return {
+        "hypervolume_reference_point": None if ref is None else (ref * signs).tolist(),
+        "hypervolume_ideal_point": None if ideal is None else (ideal * signs).tolist(),
+        "hypervolume_bounds": None,
+        "hypervolume_normalisation": "objectives scaled to [ideal, reference] of the union of all "
+                                     "generations' fronts (natural sense); HV of the unit cube = 1"
+                                     + (f" ({problem.hypervolume_bounds_note})" if problem.hypervolume_bounds_note
+                                        else ""),
+        "hypervolume": history[-1]["hypervolume"] if history else None,
+    }
+
+
 def solve_population(problem: Problem, settings: PopulationSettings, progress: ProgressCallback | None = None,
                      checkpoint: Checkpoint | None = None, keypath: str = "algorithm") -> Result:
     """Run the population algorithm ``settings.name``; return the feasible non-dominated designs of its last
@@ -301,11 +340,8 @@ def solve_population(problem: Problem, settings: PopulationSettings, progress: P
     F = ev.F if ev is not None else np.zeros((0, problem.n_obj))
     G = ev.G if ev is not None else np.zeros((0, problem.n_constr))
 
-    # one fixed reference point for every generation's hypervolume: the union's nadir + 10 %
-    ref = reference_point(fronts)
-    ideal = np.min(np.vstack([f for f in fronts if len(f)]), axis=0) if ref is not None else None
-    for row, front in zip(history, fronts, strict=True):
-        row["hypervolume"] = normalised_hypervolume(front, ideal, ref) if ref is not None else 0.0
+    signs = sense_signs([o.sense for o in problem.objectives])
+    hypervolume = _hypervolume_record(problem, history, fronts, signs)
 
     if partial:
         status, message = "interrupted", f"interrupted after {len(history)} generations"
@@ -314,7 +350,6 @@ def solve_population(problem: Problem, settings: PopulationSettings, progress: P
     else:
         status, message = "max_generations" if settings.termination.n_gen else "max_evaluations", (
             f"terminated after {len(history)} generations, {adapter.n_evaluated} evaluations")
-    signs = sense_signs([o.sense for o in problem.objectives])
     return Result(
         X=front_X, F=F, G=G, history=history,
         success=(not partial and len(front_X) > 0), status=status, message=message,
@@ -322,10 +357,7 @@ def solve_population(problem: Problem, settings: PopulationSettings, progress: P
         timings_s={"evaluation": adapter.evaluation_seconds,
                    "solver": max(loop_seconds - adapter.evaluation_seconds, 0.0)},
         extra={
-            "hypervolume_reference_point": None if ref is None else (ref * signs).tolist(),
-            "hypervolume_ideal_point": None if ideal is None else (ideal * signs).tolist(),
-            "hypervolume_normalisation": "objectives scaled to [ideal, reference] of the union of all "
-                                         "generations' fronts (natural sense); HV of the unit cube = 1",
+            **hypervolume,
             "infeasible_evaluations": adapter.infeasible_report(),
             "resumed_from_generation": len(state["history"]) if state is not None else None,
             **({"reference_directions": int(len(algorithm.ref_dirs))} if hasattr(algorithm, "ref_dirs") else {}),
