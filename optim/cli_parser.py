@@ -180,8 +180,9 @@ def build_parser() -> argparse.ArgumentParser:
                           "hypervolume is then the raw values' (with --bounds: normalised like the fronts)")
     cmp.add_argument("--bounds", metavar="IDEAL:NADIR",
                      help="fixed normalisation: the ideal and the nadir in the objectives' units "
-                          "(e.g. 15,1.5:25,4), a run directory (its problem.hypervolume_bounds) or a front file "
-                          "(its best and worst values)")
+                          "(e.g. 15,1.5:25,4), a run directory (its problem.hypervolume_bounds), a front file "
+                          "(its best and worst values), or 'union' for the union's even where the runs record "
+                          "bounds")
     cmp.add_argument("--reference-set", type=Path, metavar="FILE",
                      help="a known or best-known front to measure IGD+ and eps+ to (default: the union's "
                           "non-dominated points)")

@@ -224,28 +224,36 @@ def load_fronts(paths: list[Path], senses: dict[str, str], allow_partial: bool =
     return fronts
 
 
-def choose_normalisation(fronts: list[Front], bounds: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
-                         ) -> Normalisation:
+#: ``--bounds union``: the union's normalisation even where the runs record bounds of their own
+UNION = "union"
+
+
+def choose_normalisation(fronts: list[Front], bounds: tuple[NDArray[np.float64], NDArray[np.float64]] | str | None
+                         = None) -> Normalisation:
     """The normalisation of the module docstring: ``bounds`` (natural sense), the runs' recorded bounds, or the
-    union's."""
+    union's (also when ``bounds`` is :data:`UNION`)."""
     signs = sense_signs(fronts[0].senses)
-    if bounds is not None:
+    if isinstance(bounds, str):
+        if bounds != UNION:
+            raise InputError(f"--bounds: got {shown(bounds)}, expected IDEAL:NADIR, a run directory, a front file or "
+                             f"'{UNION}'")
+    elif bounds is not None:
         ideal, nadir = (np.asarray(b, dtype=float) * signs for b in bounds)
         return Normalisation("bounds", ideal, nadir, "fixed by --bounds: ideal → 0, nadir → 1")
     recorded = [f.bounds for f in fronts]
-    if all(b is not None for b in recorded) and all(
+    if bounds is None and all(b is not None for b in recorded) and all(
             np.array_equal(b[0], recorded[0][0]) and np.array_equal(b[1], recorded[0][1]) for b in recorded):
         ideal, nadir = (b * signs for b in recorded[0])
         return Normalisation("runs", ideal, nadir, "fixed by the runs' problem.hypervolume_bounds (run.json): "
                                                    "ideal → 0, nadir → 1, as their history.csv")
     ideal, nadir = indicators.normalisation([f.F * signs for f in fronts])
-    return Normalisation("union", ideal, nadir, "by the union of these fronts (its ideal → 0, its nadir → 1): "
-                                                "changes with what is compared; give --bounds or --reference for "
-                                                "a fixed one")
+    return Normalisation(UNION, ideal, nadir, "by the union of these fronts (its ideal → 0, its nadir → 1): "
+                                              "changes with what is compared; give --bounds or --reference for "
+                                              "a fixed one")
 
 
 def compare(fronts: list[Front], reference: NDArray[np.float64] | None = None,
-            bounds: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
+            bounds: tuple[NDArray[np.float64], NDArray[np.float64]] | str | None = None,
             reference_set: NDArray[np.float64] | None = None, alpha: float = statistics.ALPHA) -> Comparison:
     """Indicators of every front, groups and pairwise tests (see the module docstring).
 
@@ -261,7 +269,7 @@ def compare(fronts: list[Front], reference: NDArray[np.float64] | None = None,
     if np.any(nadir <= ideal):
         raise InputError(f"--bounds: the nadir must be worse than the ideal in every objective ({names_text(names)})")
     normalised = [indicators.normalise(m, ideal, nadir) for m in minimised]
-    raw = reference is not None and bounds is None
+    raw = reference is not None and (bounds is None or isinstance(bounds, str))
     if reference is None:
         ref_normalised = np.full(len(signs), REFERENCE_MARGIN)
     else:
@@ -334,9 +342,12 @@ def _front_in_order(path: Path, fronts: list[Front], senses: dict[str, str], wha
 
 
 def parse_bounds(text: str, fronts: list[Front], senses: dict[str, str]
-                 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+                 ) -> tuple[NDArray[np.float64], NDArray[np.float64]] | str:
     """``--bounds``: ``I,I,…:N,N,…`` (ideal and nadir in the objectives' units), a run directory (its
-    ``problem.hypervolume_bounds``), or a front file (its best and worst value of each objective)."""
+    ``problem.hypervolume_bounds``), a front file (its best and worst value of each objective), or
+    :data:`UNION` (returned as it is)."""
+    if text == UNION:
+        return text
     names, signs = fronts[0].objectives, sense_signs(fronts[0].senses)
     path = Path(text)
     if path.is_dir() and (path / PARETO_CSV).is_file():
@@ -353,7 +364,7 @@ def parse_bounds(text: str, fronts: list[Front], senses: dict[str, str]
     values = [[parse_number(v) for v in part.split(",")] for part in parts]
     if len(parts) != 2 or any(len(v) != len(names) or any(x is None for x in v) for v in values):
         raise InputError(f"--bounds: got {shown(text)}, expected IDEAL:NADIR ({len(names)} numbers each, separated by "
-                         f"commas, for {names_text(names)}), a run directory or a front file")
+                         f"commas, for {names_text(names)}), a run directory, a front file or '{UNION}'")
     ideal, nadir = (np.array(v, dtype=float) for v in values)
     if not (np.all(np.isfinite(ideal)) and np.all(np.isfinite(nadir)) and np.all(ideal * signs < nadir * signs)):
         raise InputError(f"--bounds: got {shown(text)}, expected finite values with each ideal better than its nadir "

@@ -140,6 +140,9 @@ def test_the_run_hypervolume_is_comparable_across_runs_and_equals_compare(two_ru
         assert info["hypervolume_bounds"] == {"ideal": [15.5, 1.75], "nadir": [19.5, 2.6]}
         assert info["hypervolume"] == last
         assert hypervolumes(result)[run.name] == pytest.approx(last, rel=1e-12, abs=1e-15)
+    union = compared(capsys, *map(str, two_runs), "--bounds", "union")  # still available, and named
+    assert union["normalisation"].startswith("by the union of these fronts")
+    assert hypervolumes(union) != hypervolumes(result)
 
 
 def test_convergence_curves_share_one_normalisation_and_budget(two_runs, tmp_path, capsys):
