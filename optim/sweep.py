@@ -439,8 +439,8 @@ class _LocalRunner:
     def stop(self) -> None:
         if self.pool is None:
             return
-        for future in self.futures:
-            future.cancel()
+        # no future.cancel() first: once its workers are gone, the pool's manager thread fails every pending
+        # future itself, and on a cancelled one Python 3.11 raises InvalidStateError there (a traceback on stderr)
         self._note_processes()
         for process in self.processes.values():
             if process.is_alive():
