@@ -24,8 +24,11 @@ completed and resumed from its checkpoint otherwise (exact, as ``run --resume``;
 yet the run starts again, rewriting only optim's files). Anything else — a run of other settings
 (the sweep file or the base config changed since), an edited ``config.yaml``, files optim did not
 write — is left alone and refused before any case runs (exit 2, one line naming the directory: move
-it away or choose another ``--out``). :func:`run_case` checks again in the worker, so a Dask retry
+it away or choose another ``--out``). :func:`optim.sweep_case.run_case` checks again in the worker, so a Dask retry
 of a killed case resumes its own half-written directory.
+
+**Scheduling.** The cases start costliest first (:func:`optim.sweep_case.estimated_cost`: evaluations ×
+operating points), so that the workers do not end with one long case running alone.
 
 **Interrupts.** Ctrl-C or SIGTERM (handled by the CLI, :mod:`optim.interrupts`) cancel the pending
 cases, terminate the pool's workers (Dask: cancel the futures, close the LocalCluster), write
@@ -47,7 +50,6 @@ import os
 import re
 import signal
 import sys
-import time
 import uuid
 from collections import Counter
 from collections.abc import Callable, Iterator
@@ -59,19 +61,27 @@ import yaml
 from pydantic import Field, ValidationError
 
 from optim import interrupts
-from optim.config import override_strings, read_yaml_file
+from optim.config import read_yaml_file
 from optim.errors import ConfigError, InputError, shown
-from optim.results import CONFIG_YAML, atomic_write_text, check_config_unedited, config_file_text, read_run_info
+from optim.results import atomic_write_text
 from optim.schema import DIRECTORY_NAME_RULE, Int, StrictModel, describe_validation_error, is_directory_name
+from optim.sweep_case import (
+    COMPLETED,
+    case_error,
+    died_row,
+    directory_state,
+    finished_row,
+    one_line,
+    run_case,
+    stopped_row,
+    validate_case,
+)
 
 SUMMARY_CSV = "summary.csv"
 #: summary.csv's status of a case that started but did not finish (the sweep was stopped), and of one never started
 INTERRUPTED, NOT_RUN = "interrupted", "not_run"
 #: how long ``--scheduler`` is given to answer
 CONNECT_TIMEOUT = "10s"
-#: test hook (tests only, beside OPTIM_KILL_AT of :func:`optim.checkpoint.inject_fault`): with
-#: ``OPTIM_KILL_CASE=<case name>``, OPTIM_KILL_AT applies to that case's first run only, not to the other cases
-KILL_CASE = "OPTIM_KILL_CASE"
 
 
 class SweepConfig(StrictModel):
@@ -145,130 +155,6 @@ def load_sweep(path: Path) -> SweepConfig:
     return sweep
 
 
-def case_overrides(overrides: dict[str, Any], seed: int) -> list[str]:
-    """The ``--set`` strings of a case (its overrides, with the sweep's ``set`` first, and its seed)."""
-    return [*override_strings(overrides), f"algorithm.seed={seed}"]
-
-
-def expected_config(loaded) -> str:
-    """The config.yaml a run of ``loaded`` writes (header and resolved config): how a case knows its own directory."""
-    from optim.runner import resolved_config_yaml, runnable_problem
-
-    return config_file_text(resolved_config_yaml(loaded, runnable_problem(loaded)))
-
-
-def validate_case(base: Path, overrides: dict[str, Any], seed: int, where: str) -> str:
-    """Apply a case's overrides to the base config and validate it with its problem; its :func:`expected_config`."""
-    from optim.assembly import assemble
-
-    try:
-        return expected_config(assemble(base, case_overrides(overrides, seed)))
-    except InputError as exc:
-        raise InputError(f"{where}: {exc.message}") from None
-    except Exception as exc:  # noqa: BLE001 - e.g. a user's problem class failing: still one line, before any case
-        raise InputError(f"{where}: {_one_line(exc)}") from exc
-
-
-#: what a case's directory holds (:func:`directory_state`)
-NEW, COMPLETED, UNFINISHED = "new", "completed", "unfinished"
-
-
-def directory_state(case_dir: Path, expected: str) -> str:
-    """:data:`NEW` (absent or empty), :data:`COMPLETED` or :data:`UNFINISHED` (a run of this case); InputError
-    for anything else, which is left as it is (see the module docstring)."""
-    keep = "; move it away or choose another --out to run the case (nothing is deleted)"
-    if not case_dir.exists():
-        return NEW
-    if not case_dir.is_dir():
-        raise InputError(f"{case_dir}: exists and is not a directory{keep}")
-    from optim.atomic import remove_orphans
-
-    remove_orphans(case_dir)  # temporary files of optim's own atomic writes, left by a killed writer
-    if not any(case_dir.iterdir()):
-        return NEW
-    config, wanted = case_dir / CONFIG_YAML, expected.encode("utf-8")
-    if not config.is_file():
-        raise InputError(f"{case_dir}: holds files optim did not write for this case (no {CONFIG_YAML}){keep}")
-    if config.stat().st_size == len(wanted) and config.read_bytes() == wanted:
-        return COMPLETED if (read_run_info(case_dir) or {}).get("status") == "completed" else UNFINISHED
-    try:  # not worth reading if far longer than any config optim writes
-        ours = config.stat().st_size < 16 * len(wanted) and check_config_unedited(case_dir) is None
-    except (InputError, UnicodeDecodeError):
-        ours = False
-    if not ours:
-        raise InputError(f"{case_dir}: its {CONFIG_YAML} was edited, or not written by this version of optim (no "
-                         f"matching sha256 header){keep}")
-    raise InputError(f"{case_dir}: holds a run of other settings (its {CONFIG_YAML} is not this case's: the sweep "
-                     f"file or the base config changed since it ran){keep}")
-
-
-def _one_line(exc: BaseException) -> str:
-    return f"{type(exc).__name__}: {(str(exc).strip().splitlines() or [''])[0]}".rstrip(": ")
-
-
-def _case_error(exc: BaseException) -> str:
-    """An error's one line: the message of an InputError or a RunStopped, an OSError's path and cause, or its type."""
-    from optim.os_errors import describe_os_error
-
-    if hasattr(exc, "message"):
-        return str(exc.message)
-    return describe_os_error(exc) if isinstance(exc, OSError) else _one_line(exc)
-
-
-@contextlib.contextmanager
-def _fault_scope(case: str, first_run: bool) -> Iterator[None]:
-    """The test hook :data:`KILL_CASE`: OPTIM_KILL_AT only for the named case's first run, counted from 0."""
-    saved = {key: os.environ.get(key) for key in ("OPTIM_KILL_AT", "_OPTIM_KILL_SEEN")}
-    if KILL_CASE in os.environ:
-        os.environ.pop("_OPTIM_KILL_SEEN", None)
-        if os.environ[KILL_CASE] != case or not first_run:
-            os.environ.pop("OPTIM_KILL_AT", None)
-    try:
-        yield
-    finally:
-        os.environ.update({key: value for key, value in saved.items() if value is not None})
-
-
-def run_case(base: str, overrides: dict[str, Any], seed: int, case_dir: str) -> dict[str, Any]:
-    """Run one case into ``case_dir`` (new, or resumed when it holds an unfinished run of this case); never raises
-    (a failure is a row with its one-line error). Safe to call again for the same case (a Dask retry)."""
-    from optim.assembly import assemble
-    from optim.runner import execute_run
-
-    started = time.time()
-    row: dict[str, Any] = {"status": "ok", "error": "", "evaluations": 0, "front_size": 0}
-    try:
-        directory = Path(case_dir)
-        loaded = assemble(base, case_overrides(overrides, seed))
-        state = directory_state(directory, expected_config(loaded))
-        if state == COMPLETED:
-            return _finished_row(directory)
-        with _fault_scope(directory.name, first_run=state == NEW):
-            _, result, info = execute_run(loaded, directory if state == NEW else None, None, False, started,
-                                          resume=directory if state == UNFINISHED else None)
-        row.update(evaluations=info["evaluations"], front_size=info["front_size"])
-        if not result.success:
-            row.update(status="failed", error=result.message)
-    except Exception as exc:  # noqa: BLE001 - a sweep records any failure of one case and goes on
-        row.update(status="failed", error=_case_error(exc))
-    row["wall_time_s"] = time.time() - started
-    return row
-
-
-def _finished_row(case_dir: Path) -> dict[str, Any]:
-    info = read_run_info(case_dir)
-    return {"status": "ok", "error": "", "evaluations": info["evaluations"], "front_size": info["front_size"],
-            "wall_time_s": info["wall_time_s"], "skipped": True}
-
-
-def _stopped_row(status: str, error: str = "") -> dict[str, Any]:
-    return {"status": status, "error": error, "evaluations": 0, "front_size": 0, "wall_time_s": float("nan")}
-
-
-def _died_row(how: str) -> dict[str, Any]:
-    return _stopped_row("failed", f"worker process died ({how}); running the sweep again resumes the case")
-
-
 def run_sweep(
     path: Path, out: Path | None = None, executor: str = "local", workers: int | None = None,
     scheduler: str | None = None, progress: Callable[[str], None] | None = None,
@@ -284,16 +170,18 @@ def run_sweep(
     if scheduler is not None:
         check_scheduler(scheduler)
     cases = expand_cases(sweep, str(path))
-    expected = {case: validate_case(base, {**sweep.set, **overrides}, seed, f"{path}: case {case}")
-                for case, overrides, seed in cases}
+    checked = {case: validate_case(base, {**sweep.set, **overrides}, seed, f"{path}: case {case}")
+               for case, overrides, seed in cases}
+    expected = {case: text for case, (text, _) in checked.items()}
     out = Path(out) if out is not None else Path("results") / "sweeps" / name
     rows: dict[str, dict[str, Any]] = {}
     pending = []
     for case, overrides, seed in cases:
         if directory_state(out / case, expected[case]) == COMPLETED:
-            rows[case] = _finished_row(out / case)
+            rows[case] = finished_row(out / case)
         else:
             pending.append((case, {**sweep.set, **overrides}, seed, str(out / case)))
+    pending.sort(key=lambda job: -checked[job[0]][1])  # the costliest first (stable: file order among equals)
     say = progress or (lambda line: None)
     stopped: int | None = None
     runner: _LocalRunner | _DaskRunner | None = None
@@ -320,7 +208,7 @@ def run_sweep(
     for case, _, _ in cases:
         if case not in rows:
             begun = (out / case).is_dir() and any((out / case).iterdir())
-            rows[case] = _stopped_row(INTERRUPTED if begun else NOT_RUN)
+            rows[case] = stopped_row(INTERRUPTED if begun else NOT_RUN)
     summary = _summary(cases, rows, out)
     out.mkdir(parents=True, exist_ok=True)
     text = summary.to_csv(index=False, na_rep="")
@@ -418,7 +306,7 @@ class _LocalRunner:
                     broken.append(job)
                     continue
                 except Exception as exc:  # noqa: BLE001 - e.g. a result that cannot be sent back: one failed case
-                    row = _stopped_row("failed", _one_line(exc))
+                    row = stopped_row("failed", one_line(exc))
                 yield job[0], row
             self._note_processes()
             self.pool.shutdown(wait=True)  # a broken pool has terminated and joined its workers by then
@@ -429,9 +317,9 @@ class _LocalRunner:
                 case = job[0]
                 tries[case] += 1
                 if case in died:
-                    yield case, _died_row(_exit_text(died[case]))
+                    yield case, died_row(_exit_text(died[case]))
                 elif tries[case] == 3:  # pools died around it, the cause unknown: not again
-                    yield case, _died_row("a worker died each of the 3 times it was in the pool")
+                    yield case, died_row("a worker died each of the 3 times it was in the pool")
                 else:
                     queue.append(job)  # terminated with the broken pool, or not started: again, in a new pool
         self.pool = None
@@ -478,7 +366,7 @@ class _DaskRunner:
             try:
                 self.client = Client(scheduler, timeout=CONNECT_TIMEOUT)
             except (OSError, ValueError, TypeError) as exc:
-                raise InputError(f"--scheduler {shown(scheduler)}: cannot connect ({_case_error(exc)}); is "
+                raise InputError(f"--scheduler {shown(scheduler)}: cannot connect ({case_error(exc)}); is "
                                  "`dask scheduler` running there?") from None
 
     def run(self, pending):
@@ -493,9 +381,9 @@ class _DaskRunner:
             try:
                 row = future.result()
             except KilledWorker:
-                row = _died_row("on every attempt Dask made")
+                row = died_row("on every attempt Dask made")
             except Exception as exc:  # noqa: BLE001 - one failed case, the others go on
-                row = _stopped_row("failed", _one_line(exc))
+                row = stopped_row("failed", one_line(exc))
             yield case, row
 
     def stop(self) -> None:
