@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 import pytest
@@ -13,4 +14,21 @@ def uninterrupted(tmp_path_factory) -> Path:
     """The short QTT run of the resume tests, uninterrupted: what every resumed run must equal."""
     out = tmp_path_factory.mktemp("ref") / "run"
     assert optim_child("run", QTT_CONFIG, "--out", str(out), "--quiet", *SHORT_RUN).returncode == 0
+    return out
+
+
+@pytest.fixture(scope="module")
+def killed_once(tmp_path_factory) -> Path:
+    """The short QTT run SIGKILLed right after its first checkpoint (generation 5)."""
+    out = tmp_path_factory.mktemp("killed") / "run"
+    assert optim_child("run", QTT_CONFIG, "--out", str(out), "--quiet", *SHORT_RUN,
+                       kill_at="after_checkpoint:1").returncode == -9
+    return out
+
+
+@pytest.fixture
+def killed(tmp_path, killed_once) -> Path:
+    """A copy of the killed run for one test to resume (or to damage)."""
+    out = tmp_path / "run"
+    shutil.copytree(killed_once, out)
     return out

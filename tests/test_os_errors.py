@@ -90,21 +90,6 @@ def test_a_write_refused_mid_run_stops_it_keeping_the_last_checkpoint(tmp_path, 
         assert (out / name).read_bytes() == (uninterrupted / name).read_bytes(), name
 
 
-@pytest.fixture(scope="module")
-def killed_once(tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("killed") / "run"
-    assert optim_child("run", QTT_CONFIG, "--out", str(out), "--quiet", *SHORT_RUN,
-                       kill_at="after_checkpoint:1").returncode == -9
-    return out
-
-
-@pytest.fixture
-def killed(tmp_path, killed_once) -> Path:
-    out = tmp_path / "run"
-    shutil.copytree(killed_once, out)
-    return out
-
-
 class _Planted:
     """Unpickling this runs code: it creates the file ``path`` (what a tampered checkpoint could do)."""
 

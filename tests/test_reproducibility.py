@@ -13,16 +13,13 @@ from __future__ import annotations
 
 import json
 import pickle
-import shutil
 import tomllib
 from pathlib import Path
 
 import pymoo
 import pytest
 from helpers import QTT_CONFIG as QTT
-from helpers import SHORT_RUN as SHORT
 from helpers import cli_error
-from helpers import optim_child as optim
 from packaging.requirements import Requirement
 from packaging.utils import canonicalize_name
 from packaging.version import Version
@@ -100,22 +97,6 @@ def test_packaging_metadata():
 
 # ------------------------------------------------------------------------------------------------
 # versions in the checkpoint
-
-
-@pytest.fixture(scope="module")
-def killed_once(tmp_path_factory) -> Path:
-    """A short NSGA-II run SIGKILLed right after its first checkpoint (generation 5)."""
-    out = tmp_path_factory.mktemp("killed") / "run"
-    assert optim("run", QTT, "--out", str(out), "--quiet", *SHORT, kill_at="after_checkpoint:1").returncode == -9
-    return out
-
-
-@pytest.fixture
-def killed(tmp_path, killed_once) -> Path:
-    """A copy of the killed run for one test to resume."""
-    out = tmp_path / "run"
-    shutil.copytree(killed_once, out)
-    return out
 
 
 def raw_checkpoint(run_dir: Path) -> tuple[dict, bytes]:
