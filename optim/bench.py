@@ -13,6 +13,8 @@ pass/fail threshold:
   problem without a point function is timed against ``Problem.evaluate`` called once per design;
 - the compiled reference: :attr:`~optim.problem.ModelProblem.batch_function` over the pairs and
   nothing else — the floor the batch path stands on;
+- QTT's 2-norm condition number κ₂ in the compiled model against ``numpy.linalg.svd`` of the
+  same Jacobians (:func:`bench_kappa`), alone and as the whole evaluation of force + κ₂;
 - with the full bench, the end-to-end split of a default QTT run (the packaged example qtt.yaml,
   Table 3 as reference design), how the cost grows with the population and the workspace sampling, with
   peak memory, and a 4-case sweep with 1 and 2 workers.
@@ -136,6 +138,50 @@ def bench_problem(name: str, problem: Problem, n_designs: int = 100) -> list[str
     return lines
 
 
+def bench_kappa(n_designs: int = 100) -> list[str]:
+    """QTT's κ₂ computed in the compiled model against the batched numpy SVD it replaced, in this run.
+
+    Per design-pose: the model with κ₂ minus the model without it, against ``condition_numbers``
+    (``numpy.linalg.svd``) of the Jacobians the model returns; and ``Problem.evaluate`` of the
+    default objectives (force + κ₂) against the former path — the model without κ₂, its terms,
+    then the SVD. Medians of interleaved repeats, so that the machine's load falls on both alike.
+    """
+    from optim.problems.platform import condition_numbers
+    from optim.problems.qtt import QTTDimensionalProblem
+
+    with_kappa = QTTDimensionalProblem()
+    without = QTTDimensionalProblem(objectives=["max_leg_force_kN", "max_condition_number_frobenius"])
+    X = random_designs(with_kappa, n_designs)
+    named = with_kappa.named(X)
+    inputs = with_kappa.pair_inputs(named)
+    pairs = len(inputs[0])
+    raw = without.evaluate_points(named)
+
+    def svd_path() -> None:
+        outputs = without.evaluate_points(named)
+        without.values_from_outputs(outputs, named, n_designs)
+        condition_numbers(outputs["J_h"])
+
+    actions = {"model with": lambda: with_kappa.batch_function(*inputs),
+               "model without": lambda: without.batch_function(*inputs),
+               "svd": lambda: condition_numbers(raw["J_h"]),
+               "evaluate": lambda: with_kappa.evaluate(X), "svd path": svd_path}
+    times: dict[str, list[float]] = {name: [] for name in actions}
+    for action in actions.values():
+        action()  # warm-up: compilation, caches
+    for _ in range(3 * REPEATS):
+        for name, action in actions.items():
+            start = time.perf_counter()
+            action()
+            times[name].append(time.perf_counter() - start)
+    t = {name: statistics.median(values) / pairs for name, values in times.items()}
+    in_model = max(t["model with"] - t["model without"], 1e-12)
+    return [f"{'qtt κ₂':<14} {'in the compiled model vs numpy SVD':<36} {t['svd'] / in_model:>10.2f}× faster "
+            f"({in_model * 1e6:.2f} µs against {t['svd'] * 1e6:.2f} µs per design-pose)",
+            f"{'qtt κ₂':<14} {'evaluate force + κ₂ vs SVD path':<36} {t['svd path'] / t['evaluate']:>10.2f}× faster "
+            f"({t['evaluate'] * 1e6:.2f} µs against {t['svd path'] * 1e6:.2f} µs per design-pose)"]
+
+
 # -------------------------------------------------------------------------------------------------
 # end to end (QTT, the packaged example qtt.yaml)
 
@@ -254,6 +300,8 @@ def run_benchmarks(selected: str | None = None, full: bool = True, echo: Callabl
     emit([f"machine: {json.dumps(_machine())}"])
     for name, problem in benchmark_problems(selected).items():
         emit(bench_problem(name, problem))
+    if selected in (None, "qtt"):
+        emit(bench_kappa())
     if full and selected in (None, "qtt"):
         emit(bench_run())
         emit(bench_scaling())

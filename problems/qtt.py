@@ -31,7 +31,7 @@ from optim.problems.platform import (
     PlatformWorkspace,
     actuator_covariance,
     balancing_leg_forces,
-    condition_numbers,
+    checked_condition_numbers,
     elevation_grid,
     elevation_peaks,
     frobenius_condition,
@@ -40,6 +40,7 @@ from optim.problems.platform import (
     leg_geometry,
     pose_error_sigma,
     rotation_zyx,
+    spectral_condition,
     static_matrix,
     worst_case_pose_error,
 )
@@ -163,7 +164,7 @@ def attachment_points(x: ca.SX, r_P: ca.SX) -> tuple[ca.SX, ca.SX]:
     return B, P
 
 
-def design_pose_function() -> ca.Function:
+def design_pose_function(spectral: bool = False) -> ca.Function:
     """The QTT model of one design at one pose — the single source of its formulas (docs/design.md §3).
 
     Inputs (SI): ``x`` the design by name (:data:`DESIGN`: r_B1, r_B2, h_B, h_PB [m], α1…α6 [rad]);
@@ -175,6 +176,10 @@ def design_pose_function() -> ca.Function:
     ``J_h`` (6×6) the homogenised Jacobian; ``kappa_F`` its Frobenius condition measure;
     ``pose_sigma`` (6) and ``pose_worst`` (6) the r.m.s. and worst-case pose errors [m, rad] from
     actuator errors (Schwab 1992 eq 8–10 through J⁻¹ = (Gᵀ)⁻¹; rotations about the base axes).
+    With ``spectral``, also ``kappa_2``: the 2-norm condition number of J_h from J_h and its inverse
+    (:func:`~optim.problems.platform.spectral_condition`, about 2.4 µs of the compiled model per
+    design-pose, so built only when the objective is active). It is numeric only: marked not
+    differentiable (``is_diff_out``), so that an NLP's derivatives never carry it.
     """
     x = DESIGN.symbol()
     pose = ca.SX.sym("pose", 6)
@@ -193,14 +198,13 @@ def design_pose_function() -> ca.Function:
     J_h_inv = ca.solve(J_h, ca.SX.eye(6))
     # J_h = J·diag(1, 1, 1, 1/L, 1/L, 1/L), so J⁻¹ is J_h⁻¹ with its rotational rows divided by L
     J_inv = ca.vertcat(J_h_inv[0:3, :], J_h_inv[3:6, :] / length)
-    return ca.Function(
-        "qtt_design_pose",
-        [x, pose, p],
-        [(lengths / lengths_0).T, forces, J_h, frobenius_condition(J_h, J_h_inv),
-         pose_error_sigma(J_inv, covariance), worst_case_pose_error(J_inv, max_error)],
-        ["x", "pose", "p"],
-        ["length_ratio", "forces", "J_h", "kappa_F", "pose_sigma", "pose_worst"],
-    )
+    outputs = [(lengths / lengths_0).T, forces, J_h, frobenius_condition(J_h, J_h_inv),
+               pose_error_sigma(J_inv, covariance), worst_case_pose_error(J_inv, max_error)]
+    names = ["length_ratio", "forces", "J_h", "kappa_F", "pose_sigma", "pose_worst"]
+    if not spectral:
+        return ca.Function("qtt_design_pose", [x, pose, p], outputs, ["x", "pose", "p"], names)
+    return ca.Function("qtt_design_pose_kappa", [x, pose, p], [*outputs, spectral_condition(J_h, J_h_inv)],
+                       ["x", "pose", "p"], [*names, "kappa_2"], {"is_diff_out": [True] * len(outputs) + [False]})
 
 
 class QTTDimensionalProblem(ModelProblem):
@@ -287,8 +291,8 @@ class QTTDimensionalProblem(ModelProblem):
     # -- model -------------------------------------------------------------------------------
 
     def build_point_function(self) -> ca.Function:
-        """The CasADi model of one design at one pose (see :func:`design_pose_function`)."""
-        return design_pose_function()
+        """The CasADi model of one design at one pose (see :func:`design_pose_function`), with κ₂ if it is active."""
+        return design_pose_function(spectral="max_condition_number" in self.objective_names)
 
     @cached_property
     def poses(self) -> NDArray[np.float64]:
@@ -363,13 +367,15 @@ class QTTDimensionalProblem(ModelProblem):
         return objectives, constraints
 
     def numeric_objective_terms(self, raw, X):
-        """The 2-norm condition number (singular values: numeric only, not smooth).
+        """The 2-norm condition number (numeric only, not smooth): the compiled model's ``kappa_2``.
 
-        The SVD is two thirds of the evaluation's cost (optim bench), so it is done only when asked for.
+        Computed inside the model (:func:`~optim.problems.platform.spectral_condition`, agreeing with
+        ``numpy.linalg.svd`` to 1e-10 relative, tests/test_kappa.py) only when it is an objective;
+        singular or undefined poses get ``SINGULAR_CONDITION`` as ``condition_numbers`` gives them.
         """
         if "max_condition_number" not in self.objective_names:
             return {}
-        return {"max_condition_number": [condition_numbers(raw["J_h"])]}
+        return {"max_condition_number": [checked_condition_numbers(raw["kappa_2"], raw["kappa_F"])]}
 
     def undefined_designs(self, raw, objective_terms):
         """A singular Jacobian at some pose: no force distribution, no condition number."""
