@@ -521,7 +521,7 @@ class ModelProblem(Problem):
     :class:`optim.batch.BatchFunction`, terms aggregated in numpy) and :meth:`symbolic_terms`
     (the same function mapped over the points in the NLP's graph). Optional hooks:
     :meth:`numeric_objective_terms` (non-smooth objectives computed from the outputs in numpy
-    only, e.g. a 2-norm condition number), :meth:`undefined_designs` with
+    only, e.g. a statistic of the returned outputs), :meth:`undefined_designs` with
     :attr:`validity_constraints` (designs the model could not evaluate), :meth:`evaluate_points`
     (a numeric path whose points depend on the design).
     """
