@@ -17,7 +17,7 @@ pass/fail threshold:
   same Jacobians (:func:`bench_kappa`), alone and as the whole evaluation of force + κ₂;
 - with the full bench, the end-to-end split of a default QTT run (the packaged example qtt.yaml,
   Table 3 as reference design), how the cost grows with the population and the workspace sampling, with
-  peak memory, and a 4-case sweep with 1 and 2 workers.
+  peak resident memory (a fresh process each), and a 4-case sweep with 1 and 2 workers.
 
 An independent plain-numpy QTT model, the loop a competent user would write by hand, lives with
 the repository's benchmarks (``benchmarks/qtt_numpy_peer.py``), not here: this module reads no
@@ -31,7 +31,6 @@ import json
 import statistics
 import tempfile
 import time
-import tracemalloc
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -182,6 +181,61 @@ def bench_kappa(n_designs: int = 100) -> list[str]:
             f"({t['evaluate'] * 1e6:.2f} µs against {t['svd path'] * 1e6:.2f} µs per design-pose)"]
 
 
+def bench_peer(n_designs: int = 100) -> list[str]:
+    """The batch path against the honest baseline (:mod:`optim.peer`: a vectorised numpy pymoo Problem of the same
+    QTT objectives, numpy SVD for κ₂) on one population, medians of interleaved repeats."""
+    from optim.peer import QTTPeerProblem
+    from optim.problems.qtt import QTTDimensionalProblem
+
+    problem = QTTDimensionalProblem()
+    peer = QTTPeerProblem(problem)
+    X = random_designs(problem, n_designs)
+    actions = {"project": lambda: problem.evaluate(X), "peer": lambda: peer.evaluate(X)}
+    times: dict[str, list[float]] = {name: [] for name in actions}
+    for action in actions.values():
+        action()
+    for _ in range(3 * REPEATS):
+        for name, action in actions.items():
+            start = time.perf_counter()
+            action()
+            times[name].append(time.perf_counter() - start)
+    project, baseline = (statistics.median(times[k]) for k in ("project", "peer"))
+    return [f"{'qtt':<14} {'batch vs vectorised numpy peer':<36} {baseline / project:>10.2f}× faster "
+            f"({project * 1e3:.1f} ms against {baseline * 1e3:.1f} ms per population of {n_designs})"]
+
+
+def bench_run_against_peer() -> list[str]:
+    """The default QTT run against NSGA-II (pymoo's defaults, pop 100 × 200, seed 1) on the numpy peer: wall time of
+    each solve, and the hypervolume of both fronts under qtt.yaml's bounds (they should agree)."""
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.optimize import minimize
+
+    from optim.assembly import assemble_loaded
+    from optim.config import validate_config
+    from optim.indicators import bounded_hypervolume
+    from optim.peer import QTTPeerProblem
+    from optim.runner import run_in_memory
+
+    loaded = assemble_loaded(validate_config(qtt_run_config("results"), "<bench qtt>"))
+    problem = loaded.problem
+    walls = {"project": [], "peer": []}
+    fronts = {}
+    for _ in range(2):  # alternating, so that the machine's load falls on both alike
+        start = time.perf_counter()
+        result, _, _ = run_in_memory(loaded)
+        walls["project"].append(time.perf_counter() - start)
+        fronts["project"] = result.F
+        start = time.perf_counter()
+        found = minimize(QTTPeerProblem(problem), NSGA2(pop_size=100), ("n_gen", 200), seed=1)
+        walls["peer"].append(time.perf_counter() - start)
+        fronts["peer"] = found.F
+    ideal, nadir = problem.hypervolume_bounds
+    hv = {k: bounded_hypervolume(F, ideal, nadir) for k, F in fronts.items()}  # both objectives minimised
+    project, peer = min(walls["project"]), min(walls["peer"])
+    return [f"run qtt        vs NSGA-II on the numpy peer {peer / project:>8.2f}× faster ({project:.2f} s against "
+            f"{peer:.2f} s; hypervolume {hv['project']:.6f} against {hv['peer']:.6f})"]
+
+
 # -------------------------------------------------------------------------------------------------
 # end to end (QTT, the packaged example qtt.yaml)
 
@@ -233,13 +287,25 @@ def bench_scaling() -> list[str]:
         m = points_per_design(p)
         X = random_designs(p, 100)
         seconds = median_time(lambda p=p, X=X: p.evaluate(X), repeats=3)
-        tracemalloc.start()  # separately: tracing slows the evaluation down
-        p.evaluate(X)
-        _, peak = tracemalloc.get_traced_memory()
-        tracemalloc.stop()
         lines.append(f"scaling        pop  100 × {m:>4} poses ({label:<8}) "
-                     f"{100 * m / seconds:>12,.0f} design-poses/s, peak {peak / 2**20:,.0f} MiB")
+                     f"{100 * m / seconds:>12,.0f} design-poses/s, peak RSS {peak_rss_mib(workspace):,.0f} MiB")
     return lines
+
+
+def peak_rss_mib(workspace: Mapping[str, object], n_designs: int = 100) -> float:
+    """Peak resident memory [MiB] of a fresh process that builds QTT with ``workspace`` and evaluates one population:
+    what the operating system counts (``getrusage``'s ``ru_maxrss``), interpreter and libraries included."""
+    import subprocess
+    import sys
+
+    code = ("import resource, sys, json; from optim.problems.qtt import QTTDimensionalProblem; "
+            "from optim.bench import random_designs; "
+            "p = QTTDimensionalProblem({'workspace': json.loads(sys.argv[1])}); "
+            f"p.evaluate(random_designs(p, {n_designs})); "
+            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+    done = subprocess.run([sys.executable, "-c", code, json.dumps(dict(workspace))], capture_output=True, text=True,
+                          check=True, timeout=600)
+    return int(done.stdout.split()[-1]) / 1024  # Linux reports KiB
 
 
 def bench_sweeps() -> list[str]:
@@ -302,8 +368,10 @@ def run_benchmarks(selected: str | None = None, full: bool = True, echo: Callabl
         emit(bench_problem(name, problem))
     if selected in (None, "qtt"):
         emit(bench_kappa())
+        emit(bench_peer())
     if full and selected in (None, "qtt"):
         emit(bench_run())
+        emit(bench_run_against_peer())
         emit(bench_scaling())
         emit(bench_sweeps())
     return lines
