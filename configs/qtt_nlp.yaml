@@ -39,7 +39,8 @@ algorithm:
   multistart: 4                         # Latin-hypercube starts for each individual optimum
   seed: 1
   tol: 1.0e-8
-  max_iter: 200                         # IPOPT iterations per subproblem
+  max_iter: 60                          # IPOPT iterations per subproblem: every solve that converges here needs ≤ 43;
+                                        # the Latin-hypercube starts that never converge are given up sooner (same front)
   feasibility_margin: 1.0e-7
   options: {}                           # any IPOPT option, e.g. {hessian_approximation: limited-memory}
 
