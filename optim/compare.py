@@ -91,17 +91,21 @@ class Comparison:
         }
 
 
-def _senses_from_run(run_dir: Path) -> dict[str, str] | None:
-    info = read_run_info(run_dir)
-    if info is None or info is UNREADABLE:
-        return None
-    return {o["name"]: o["sense"] for o in info.get("objectives", [])}
+def _readable(info: dict | None) -> dict | None:
+    """A run.json's content, or None when there is none or it cannot be read."""
+    return None if info is None or info is UNREADABLE else info
 
 
-def recorded_bounds(run_dir: Path) -> dict[str, tuple[float, float]] | None:
-    """A run's ``problem.hypervolume_bounds`` from its run.json, {objective: (ideal, nadir)}, or None."""
-    info = read_run_info(run_dir)
-    if info is None or info is UNREADABLE or not isinstance(info.get("hypervolume_bounds"), dict):
+def _senses_of(info: dict | None) -> dict[str, str] | None:
+    """The objectives' senses a run.json records (None without a readable run.json)."""
+    info = _readable(info)
+    return None if info is None else {o["name"]: o["sense"] for o in info.get("objectives", [])}
+
+
+def _bounds_of(info: dict | None) -> dict[str, tuple[float, float]] | None:
+    """The ``problem.hypervolume_bounds`` a run.json records, {objective: (ideal, nadir)}, or None."""
+    info = _readable(info)
+    if info is None or not isinstance(info.get("hypervolume_bounds"), dict):
         return None
     try:
         names = [o["name"] for o in info["objectives"]]
@@ -109,6 +113,11 @@ def recorded_bounds(run_dir: Path) -> dict[str, tuple[float, float]] | None:
         return {name: (float(ideal[k]), float(nadir[k])) for k, name in enumerate(names)}
     except (KeyError, IndexError, TypeError, ValueError):
         return None
+
+
+def recorded_bounds(run_dir: Path) -> dict[str, tuple[float, float]] | None:
+    """A run's ``problem.hypervolume_bounds`` from its run.json, {objective: (ideal, nadir)}, or None."""
+    return _bounds_of(read_run_info(run_dir))
 
 
 def _senses_from_config(config_yaml: Path) -> dict[str, str]:
@@ -124,8 +133,7 @@ def _senses_from_config(config_yaml: Path) -> dict[str, str]:
     return {o.name: o.sense for o in problem.objectives}
 
 
-def _run_status(run_dir: Path) -> str:
-    info = read_run_info(run_dir)
+def _status_of(info: dict | None) -> str:
     if info is None:
         return "incomplete (no run.json: the run was killed or is still running)"
     if info is UNREADABLE:
@@ -142,16 +150,18 @@ def load_front(path: Path, group: str, senses: dict[str, str], allow_partial: bo
         csv = path / PARETO_CSV
         if not csv.is_file():
             raise InputError(f"{path}: no {PARETO_CSV}; expected a run directory, a CSV or a directory of runs")
-        status = _run_status(path)
+        info = read_run_info(path)  # read once: status, senses and bounds
+        status = _status_of(info)
         if status != "ok" and not allow_partial:
             raise InputError(f"{path}: run is {status}; its front may be partial (use --allow-partial to compare it)")
-        run_senses = _senses_from_run(path) or _senses_from_config(path / "config.yaml")
-        bounds = recorded_bounds(path)
+        run_senses = _senses_of(info) or _senses_from_config(path / "config.yaml")
+        bounds = _bounds_of(info)
         label = path.name
     else:
         csv = path
-        run_senses = _senses_from_run(path.parent) or {}
-        bounds = recorded_bounds(path.parent) if path.name == PARETO_CSV else None
+        info = read_run_info(path.parent)
+        run_senses = _senses_of(info) or {}
+        bounds = _bounds_of(info) if path.name == PARETO_CSV else None
         label = path.stem if path.name != PARETO_CSV else path.parent.name
     frame, headerless = read_front_table(csv, str(csv))
     known = {**run_senses, **senses}
