@@ -351,15 +351,16 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
     from optim.compare import load_fronts, recorded_bounds
     from optim.plotting import axis_label, pareto_figure, save_figure
-    from optim.results import PARETO_CSV, read_run_info
+    from optim.results import PARETO_CSV, new_directory, read_run_info
 
     paths, senses = _fronts_and_senses(args, args.runs, "plot")
     fronts = load_fronts(paths, senses, args.allow_partial)
-    out = args.out or _new_plot_directory()
+    # a figure of several runs belongs to none of them: results/plots/plot-<time>
+    out = args.out or new_directory(Path("results") / "plots", "plot")
     out.mkdir(parents=True, exist_ok=True)
-    runs = [p if p.is_dir() else p.parent for p in paths]
-    runs = [r for r in runs if (r / PARETO_CSV).is_file() and read_run_info(r) is not None]
-    described = {o["name"]: o for r in runs for o in (read_run_info(r) or {}).get("objectives", [])
+    infos = {run: read_run_info(run) for run in (p if p.is_dir() else p.parent for p in paths)}
+    runs = [r for r, info in infos.items() if (r / PARETO_CSV).is_file() and info is not None]
+    described = {o["name"]: o for r in runs for o in (infos[r] or {}).get("objectives", [])
                  if isinstance(o, dict) and "name" in o}
     first = fronts[0]
     labels = [axis_label(n, s, described.get(n, {}).get("description"), described.get(n, {}).get("unit"))
@@ -380,16 +381,6 @@ def cmd_plot(args: argparse.Namespace) -> int:
     print("problem-specific figures (leg forces, stiffness maps, RMS curves, tensions, error sensitivities): "
           "`optim analyze CONFIG`")
     return EXIT_OK
-
-
-def _new_plot_directory() -> Path:
-    """``results/plots/plot-<time>`` (``-2``, ``-3``… if taken): a figure of several runs belongs to none of them."""
-    base = Path("results") / "plots" / time.strftime("plot-%Y%m%d-%H%M%S")
-    candidate, k = base, 1
-    while candidate.exists():
-        k += 1
-        candidate = base.with_name(f"{base.name}-{k}")
-    return candidate
 
 
 def _parallel_coordinates(run: Path, out: Path, colour_by: str, colour_label: str, formats) -> list[Path]:

@@ -46,17 +46,21 @@ def new_run_directory(root: Path, name: str, explicit: Path | None = None) -> Pa
             )
         explicit.mkdir(parents=True, exist_ok=True)
         return explicit
-    base = Path(root) / name
-    base.mkdir(parents=True, exist_ok=True)
-    stamp = datetime.now().strftime("run-%Y%m%d-%H%M%S")
-    candidate, k = base / stamp, 1
+    return new_directory(Path(root) / name, "run")
+
+
+def new_directory(parent: Path, prefix: str) -> Path:
+    """Create and return ``parent/<prefix>-YYYYmmdd-HHMMSS`` (``-2``, ``-3``… appended if taken), never an old one."""
+    parent.mkdir(parents=True, exist_ok=True)
+    stamp = datetime.now().strftime(f"{prefix}-%Y%m%d-%H%M%S")
+    candidate, k = parent / stamp, 1
     while True:
         try:
             candidate.mkdir()
             return candidate
         except FileExistsError:
             k += 1
-            candidate = base / f"{stamp}-{k}"
+            candidate = parent / f"{stamp}-{k}"
 
 
 #: config.yaml's first line: the SHA-256 of the rest, so that ``--resume`` can tell an edited config
