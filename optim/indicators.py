@@ -46,6 +46,11 @@ def bounded_hypervolume(front: NDArray[np.float64], ideal: NDArray[np.float64], 
     return hypervolume(normalise(front, ideal, nadir), np.full(len(ideal), REFERENCE_MARGIN))
 
 
+def bounded_reference(ideal: NDArray[np.float64], nadir: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The reference point of :func:`bounded_hypervolume` in the objectives' own scale (minimisation form)."""
+    return ideal + REFERENCE_MARGIN * (nadir - ideal)
+
+
 def igd_plus(front: NDArray[np.float64], reference_set: NDArray[np.float64]) -> float:
     """IGD+ (Ishibuchi et al. 2015) of ``front`` to a reference set (lower is better)."""
     return float(moocore.igd_plus(front, ref=reference_set)) if len(front) else float("inf")

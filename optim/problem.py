@@ -64,6 +64,7 @@ from optim.errors import (
     one_of,
 )
 from optim.ops import CASADI, NUMPY
+from optim.pareto import sense_signs
 from optim.schema import StrictModel, describe_validation_error
 
 #: what a problem is for: a design to optimise, or the analysis of a fixed geometry
@@ -255,6 +256,15 @@ class Problem(ABC):
         if hypervolume_bounds is not None:
             self.hypervolume_bounds = self._checked_hypervolume_bounds(hypervolume_bounds)
         self.check_setup()
+
+    def minimised_hypervolume_bounds(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """:attr:`hypervolume_bounds` in minimisation form (a maximised objective's bounds negated), as the
+        solvers and :func:`optim.indicators.bounded_hypervolume` take them; None without bounds."""
+        if self.hypervolume_bounds is None:
+            return None
+        signs = sense_signs([o.sense for o in self.objectives])
+        ideal, nadir = self.hypervolume_bounds
+        return ideal * signs, nadir * signs
 
     def _checked_hypervolume_bounds(self, given: Mapping[str, Mapping[str, float]]
                                     ) -> tuple[np.ndarray, np.ndarray] | None:

@@ -17,7 +17,7 @@ import numpy as np
 
 from optim.algorithms import HybridSettings
 from optim.checkpoint import Checkpoint
-from optim.indicators import REFERENCE_MARGIN, bounded_hypervolume
+from optim.indicators import bounded_hypervolume, bounded_reference
 from optim.pareto import normalised_hypervolume, reference_point, sense_signs
 from optim.problem import Problem
 from optim.solvers.base import Progress, ProgressCallback, Result, pareto_set
@@ -90,9 +90,10 @@ def solve_hybrid(problem: Problem, settings: HybridSettings, progress: ProgressC
     X, F, G = pareto_set(problem, np.vstack(found_X), np.vstack(found_F), np.vstack(found_G))
 
     before, after = first.F * signs, F * signs
-    if problem.hypervolume_bounds is not None:  # the config's fixed normalisation, as history.csv and compare
-        ideal, nadir = (corner * signs for corner in problem.hypervolume_bounds)
-        reference = ideal + REFERENCE_MARGIN * (nadir - ideal)
+    bounds = problem.minimised_hypervolume_bounds()
+    if bounds is not None:  # the config's fixed normalisation, as history.csv and compare
+        ideal, nadir = bounds
+        reference = bounded_reference(ideal, nadir)
         hv_before, hv_after = bounded_hypervolume(before, ideal, nadir), bounded_hypervolume(after, ideal, nadir)
     else:  # one box for the two fronts: the union's ideal and 10 % beyond its nadir
         reference = reference_point([before, after])
@@ -115,7 +116,7 @@ def solve_hybrid(problem: Problem, settings: HybridSettings, progress: ProgressC
             **first.extra,
             f"hypervolume_{start.name}": hv_before,
             "hypervolume_polished": hv_after,
-            **({"hypervolume": hv_after} if problem.hypervolume_bounds is not None else {}),
+            **({"hypervolume": hv_after} if bounds is not None else {}),
             "hypervolume_comparison_reference_point": (reference * signs).tolist(),
             "hypervolume_comparison_ideal_point": (ideal * signs).tolist(),
             f"front_size_{start.name}": int(len(first.X)),

@@ -309,11 +309,12 @@ def solve_nlp(problem: Problem, settings: NLPSettings, progress: ProgressCallbac
 
 def _bounded_hypervolume(problem: Problem, F: NDArray[np.float64]) -> dict[str, object]:
     """run.json's hypervolume of the front under the config's ``problem.hypervolume_bounds`` (none without)."""
-    if problem.hypervolume_bounds is None:
+    bounds = problem.minimised_hypervolume_bounds()
+    if bounds is None:
         return {}
     signs = sense_signs([o.sense for o in problem.objectives])
     ideal, nadir = problem.hypervolume_bounds
-    return {"hypervolume": bounded_hypervolume(F * signs, ideal * signs, nadir * signs),
+    return {"hypervolume": bounded_hypervolume(F * signs, *bounds),
             "hypervolume_bounds": {"ideal": ideal.tolist(), "nadir": nadir.tolist()}}
 
 

@@ -45,7 +45,7 @@ from optim.algorithms import (
     check_objectives,
 )
 from optim.checkpoint import Checkpoint, inject_fault
-from optim.indicators import REFERENCE_MARGIN, bounded_hypervolume
+from optim.indicators import bounded_hypervolume, bounded_reference
 from optim.pareto import non_dominated_mask, normalised_hypervolume, reference_point, sense_signs
 from optim.problem import Problem
 from optim.pymoo_problem import UNDEFINED_OBJECTIVE, PymooAdapter
@@ -235,11 +235,12 @@ def _hypervolume_record(problem: Problem, history: list[dict[str, float]], front
     it is the run's own: the box between the ideal of every generation's front and a reference point
     10 % beyond their nadir (1 = the whole box), comparable within the run only.
     """
-    if problem.hypervolume_bounds is not None:
-        ideal, nadir = (corner * signs for corner in problem.hypervolume_bounds)
+    bounds = problem.minimised_hypervolume_bounds()
+    if bounds is not None:
+        ideal, nadir = bounds
         for row, front in zip(history, fronts, strict=True):
             row["hypervolume"] = bounded_hypervolume(front, ideal, nadir)
-        reference = ideal + REFERENCE_MARGIN * (nadir - ideal)
+        reference = bounded_reference(ideal, nadir)
         return {
             "hypervolume_reference_point": (reference * signs).tolist(),
             "hypervolume_ideal_point": (ideal * signs).tolist(),
