@@ -65,7 +65,7 @@ def new_directory(parent: Path, prefix: str) -> Path:
 
 #: config.yaml's first line: the SHA-256 of the rest, so that ``--resume`` can tell an edited config
 CONFIG_HEADER = "# optim run config; sha256 of the lines below: {digest} (--resume refuses an edited file)\n"
-_CONFIG_HEADER_PATTERN = re.compile(r"# optim run config; sha256 of the lines below: ([0-9a-f]{64})\b.*\n")
+_CONFIG_HEADER_PATTERN = re.compile(re.escape(CONFIG_HEADER.partition("{digest}")[0]) + r"([0-9a-f]{64})\b.*\n")
 
 
 def config_file_text(resolved: str) -> str:

@@ -66,8 +66,8 @@ def execute_run(
 
     The resolved config is written first, run.json last: a directory without run.json is a run
     that did not finish. With ``resume`` (a run directory whose config was loaded), the solver
-    continues from the directory's checkpoint and rewrites its result files. A checkpoint written
-    under other library versions (or without recorded versions) is refused as bad input, since the
+    continues from the directory's checkpoint and rewrites its result files; its config.yaml must be
+    the one the run started with. A checkpoint written under other library versions is refused as bad input, since the
     resumed run would not be the uninterrupted one; ``force`` resumes anyway, with a one-line
     warning on stderr, and run.json records the checkpoint's versions as ``resumed_from_versions``.
     """
