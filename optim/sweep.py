@@ -170,14 +170,14 @@ def run_sweep(
     if scheduler is not None:
         check_scheduler(scheduler)
     cases = expand_cases(sweep, str(path))
+    # (expected config.yaml, estimated cost) of every case
     checked = {case: validate_case(base, {**sweep.set, **overrides}, seed, f"{path}: case {case}")
                for case, overrides, seed in cases}
-    expected = {case: text for case, (text, _) in checked.items()}
     out = Path(out) if out is not None else Path("results") / "sweeps" / name
     rows: dict[str, dict[str, Any]] = {}
     pending = []
     for case, overrides, seed in cases:
-        if directory_state(out / case, expected[case]) == COMPLETED:
+        if directory_state(out / case, checked[case][0]) == COMPLETED:
             rows[case] = finished_row(out / case)
         else:
             pending.append((case, {**sweep.set, **overrides}, seed, str(out / case)))
