@@ -45,13 +45,17 @@ SHORT_RUN = ["--set", "algorithm.pop_size=20", "--set", "algorithm.termination.n
              "--set", "algorithm.checkpoint_every=5"]
 
 
+def child_env(**extra: str) -> dict[str, str]:
+    """This process's environment for a child `python -m optim`, without the fault-injection hooks
+    (optim.checkpoint.inject_fault, optim.sweep_case.KILL_CASE) unless ``extra`` sets them."""
+    hooks = ("OPTIM_KILL_AT", "OPTIM_KILL_CASE")
+    return {**{k: v for k, v in os.environ.items() if not k.startswith("_OPTIM") and k not in hooks}, **extra}
+
+
 def optim_child(*args: str, cwd: Path = README.parent, kill_at: str | None = None) -> subprocess.CompletedProcess:
     """`python -m optim …` in a child process (from the repository root unless ``cwd``), optionally SIGKILLed at a
     stage (optim.checkpoint.inject_fault)."""
-    env = {k: v for k, v in os.environ.items() if not k.startswith("_OPTIM")}
-    env.pop("OPTIM_KILL_AT", None)
-    if kill_at:
-        env["OPTIM_KILL_AT"] = kill_at
+    env = child_env(**({"OPTIM_KILL_AT": kill_at} if kill_at else {}))
     return subprocess.run([sys.executable, "-m", "optim", *args], cwd=cwd, env=env, capture_output=True,
                           text=True, timeout=300)
 
@@ -66,7 +70,7 @@ def signalled_child(*args: str, when: str, signum: int, ignore_sigint: bool = Fa
     import signal
     import time
 
-    env = {k: v for k, v in os.environ.items() if not k.startswith("_OPTIM") and k != "OPTIM_KILL_AT"}
+    env = child_env()
     preexec = (lambda: signal.signal(signal.SIGINT, signal.SIG_IGN)) if ignore_sigint else None
     child = subprocess.Popen([sys.executable, "-m", "optim", *args], cwd=cwd, env=env, stdout=subprocess.DEVNULL,
                              stderr=subprocess.PIPE, text=True, preexec_fn=preexec)

@@ -17,7 +17,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
-from helpers import cli_error
+from helpers import child_env, cli_error
 
 from optim.cli import main
 from optim.results import config_file_text
@@ -37,12 +37,6 @@ def write_sweep(tmp_path: Path, content: dict) -> Path:
     path = tmp_path / "sweep.yaml"
     path.write_text(yaml.safe_dump(content), encoding="utf-8")
     return path
-
-
-def child_env(**extra: str) -> dict[str, str]:
-    env = {k: v for k, v in os.environ.items() if not k.startswith("_OPTIM") and k not in ("OPTIM_KILL_AT",
-                                                                                         "OPTIM_KILL_CASE")}
-    return {**env, **extra}
 
 
 def sweep_child(*args: str, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
