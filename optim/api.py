@@ -168,13 +168,12 @@ def compare_fronts(fronts: Sequence[str | Path], *, senses: Mapping[str, str] | 
     """
     import numpy as np
 
-    from optim.compare import compare, load_fronts, load_reference_set, parse_bounds
+    from optim.compare import compare_as_given, load_fronts
 
     given = dict(senses or {})
     loaded = load_fronts([Path(f) for f in fronts], given, allow_partial, group_by)
-    result = compare(loaded, None if reference is None else np.asarray(reference, dtype=float),
-                     parse_bounds(bounds, loaded, given) if bounds else None,
-                     load_reference_set(Path(reference_set), loaded, given) if reference_set else None)
+    result = compare_as_given(loaded, given, None if reference is None else np.asarray(reference, dtype=float),
+                              bounds, reference_set)
     table = pd.DataFrame(result.rows)
     table.attrs["normalisation"] = result.normalisation
     return table

@@ -277,15 +277,7 @@ def _fronts_and_senses(args: argparse.Namespace, paths: list[Path], command: str
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    from optim.compare import (
-        compare,
-        format_table,
-        hypervolume_of,
-        load_fronts,
-        load_reference_set,
-        parse_bounds,
-        regressions,
-    )
+    from optim.compare import compare_as_given, format_table, hypervolume_of, load_fronts, regressions
     from optim.results import atomic_write_text
 
     if args.fail_if_worse is not None and args.baseline is None:
@@ -298,9 +290,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
         if reference.size != len(fronts[0].objectives):
             raise InputError(f"--reference {args.reference}: got {reference.size} values, expected "
                              f"{len(fronts[0].objectives)} ({', '.join(fronts[0].objectives)})")
-    bounds = parse_bounds(args.bounds, fronts, senses) if args.bounds else None
-    reference_set = load_reference_set(args.reference_set, fronts, senses) if args.reference_set else None
-    result = compare(fronts, reference, bounds, reference_set, args.alpha)
+    result = compare_as_given(fronts, senses, reference, args.bounds, args.reference_set, args.alpha)
     if args.baseline is not None:
         hypervolume_of(result, args.baseline)  # an unknown baseline is bad input, before any output
     if args.csv:

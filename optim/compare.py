@@ -390,6 +390,15 @@ def load_reference_set(path: Path, fronts: list[Front], senses: dict[str, str]) 
     return _front_in_order(Path(path), fronts, senses, "--reference-set")
 
 
+def compare_as_given(fronts: list[Front], senses: dict[str, str], reference: NDArray[np.float64] | None = None,
+                     bounds: str | None = None, reference_set: str | Path | None = None,
+                     alpha: float = statistics.ALPHA) -> Comparison:
+    """:func:`compare` with ``--bounds`` and ``--reference-set`` as a user gives them (text, a file), for the CLI
+    and :func:`optim.api.compare_fronts` alike."""
+    return compare(fronts, reference, parse_bounds(bounds, fronts, senses) if bounds else None,
+                   load_reference_set(Path(reference_set), fronts, senses) if reference_set else None, alpha)
+
+
 def hypervolume_of(result: Comparison, label: str) -> float:
     """A front's hypervolume, or a group's median hypervolume."""
     rows = [r for r in result.rows if r["label"] == label] or [r for r in result.rows if r["group"] == label]
