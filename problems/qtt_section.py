@@ -6,7 +6,8 @@ optimisation, eq 19–20), §6 (comparison with a traditional Stewart platform, 
 With the geometry fixed (Table 3's by default, a row of an earlier run's pareto.csv, or a
 traditional symmetric 6-6 layout), the design variables are the equivalent diameters
 d = [d1, d2, d3] of the leg pairs 1–2, 3–4, 5–6. Each leg is an axial spring
-``k_i = E A(d_i) / L_i`` (eq 11, solid section ``A = π d²/4``; a tube optional), the platform
+``k_i = E A(d_i) / L_i`` (eq 11, solid section ``A = π d²/4``; a tube optional; ``L_i`` the leg's
+length at the pose, or with ``leg_stiffness_length: zero_pose`` its zero-pose length l_i0), the platform
 stiffness is ``K = Jᵀ K_p J`` (eq 14), the compliance under the payload's gravity wrench at
 elevation φ is ``X = K⁻¹F`` (eq 15), and the stiffness index is ``P = ‖F‖₂/‖X‖₂`` (eq 16, whose
 printed form is garbled, docs/design.md §8) — maximised (eq 19 writes "min", but P is a stiffness).
@@ -18,7 +19,12 @@ elevation (eq 19) is a mean over the sampled poses and a Gauss–Legendre quadra
 
 The stiffness ranges of Figs 9–10 (Table 3 geometry, the paper's d) are compared with the paper's
 in tests/test_qtt_section.py, with the tolerance and the reason for the difference; the README lists
-the values.
+the values. Reading ``leg_stiffness_length``: eq (11) does not say at which length L_i the leg
+stiffness is taken. The default (``pose``, the leg's length at each pose) gives spreads max/min of
+1.91 at 90° and 1.50 at 0° against the paper's 2.04 and 1.23; ``zero_pose`` (each leg keeps
+``E A / l_i0``, the l_i0 of §5.1.1, and only J changes over the workspace) gives 2.06 and 1.19, i.e.
+the paper's shape, 8–12 % below its level at E = 210 GPa — a uniform factor that the paper's
+unstated E absorbs (E ≈ 232 GPa, or steel with ≈ 240 mm of rigid joint ends per leg).
 """
 
 from __future__ import annotations
@@ -127,6 +133,9 @@ class QTTSectionParameters(StrictModel):
     stiffness_rotation_length_mm: Float = Field(
         default=1.0, gt=0, description="weight of rotations in ‖X‖ (1 mm: X in mm and rad, the paper's kN/mm)")
     stiffness_map_points: Int = Field(default=13, ge=2, le=101, description="x and y points of the analyze maps")
+    leg_stiffness_length: Literal["pose", "zero_pose"] = Field(
+        default="pose", description="L_i of eq (11) k_i = E A / L_i: the leg's length at each pose, or its zero-pose "
+                                    "length l_i0 (the reading that reproduces the spreads of Figs 9-10)")
 
     @model_validator(mode="after")
     def _evaluations_bounded(self) -> QTTSectionParameters:
@@ -140,15 +149,26 @@ class QTTSectionParameters(StrictModel):
 
 
 def parse_design_from(text: str, source: str) -> dict[str, float]:
-    """``'path.csv#row=N'`` → the qtt design of that row, or a ConfigError naming the key."""
+    """``'path.csv#row=N'`` → the qtt design of that row, or ``'design.yaml'`` (of ``optim pick``) → its
+    design; a ConfigError naming the key otherwise."""
+    from optim.pick import read_design_file
     from optim.tables import numeric_columns, read_csv_table
 
     where = f"{source}: problem.parameters.geometry.design_from"
     path_text, _, fragment = text.partition("#")
+    if path_text.endswith((".yaml", ".yml")) and not fragment:
+        try:
+            design = read_design_file(Path(path_text), where)
+        except InputError as exc:
+            raise ConfigError(exc.message) from None
+        missing = [name for name in VARIABLE_NAMES if name not in design]
+        if missing:
+            raise ConfigError(f"{where}: {path_text} is not a qtt design; it lacks {', '.join(missing)}")
+        return {name: design[name] for name in VARIABLE_NAMES}
     row = 0
     if fragment:
         if not fragment.startswith("row=") or not fragment[4:].isdigit():
-            raise ConfigError(f"{where}: got {shown(text)}, expected 'path/to/pareto.csv#row=N'")
+            raise ConfigError(f"{where}: got {shown(text)}, expected 'path/to/pareto.csv#row=N' or a design.yaml")
         row = int(fragment[4:])
     try:
         frame = read_csv_table(Path(path_text), where)
@@ -268,7 +288,8 @@ class QTTSectionProblem(ModelProblem):
         diameters = ca.vertcat(d[0], d[0], d[1], d[1], d[2], d[2])
         area, second_moment = section_properties(diameters, par.wall_ratio)
         E = par.material.youngs_modulus_GPa * 1e9
-        K = stiffness_matrix(G.T, E * area / lengths.T)  # eq (11), (14)
+        elastic_lengths = lengths.T if par.leg_stiffness_length == "pose" else ca.DM(self.zero_pose_lengths_m)
+        K = stiffness_matrix(G.T, E * area / elastic_lengths)  # eq (11), (14)
         # X = K⁻¹F at elevation φ is X_cos cos φ + X_sin sin φ; weigh rotations by a length
         weight = ca.DM([1, 1, 1] + [par.stiffness_rotation_length_mm * MM] * 3)
         displacement = ca.solve(K, wrench) * ca.repmat(weight, 1, 2)
@@ -436,6 +457,8 @@ class QTTSectionProblem(ModelProblem):
             "geometry": par.geometry.model_dump(mode="json"),
             "stiffness_index": "||F||/||X||, X = K^-1 F with rotations weighted by stiffness_rotation_length_mm",
             "stiffness_rotation_length_mm": par.stiffness_rotation_length_mm,
+            "leg_stiffness_length": ("E A / L_i at each pose's leg length" if par.leg_stiffness_length == "pose"
+                                     else "E A / l_i0, the zero-pose leg length"),
             "elevation_mean": f"Gauss-Legendre, {par.elevation_nodes} nodes",
             "workspace_poses": int(len(self.poses)),
             "material": par.material.model_dump(mode="json"),

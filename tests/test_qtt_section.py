@@ -36,8 +36,9 @@ def test_stiffness_ranges_against_figs_9_and_10(maps):
     z = −300, 0, 300 mm over x, y ∈ [−300, 300] mm. We get 833–1589 kN/mm at 90° and 764–1149 kN/mm
     at 0°: the same order and the same pattern (the maximum at 0° close to the paper's, 1 %; the
     others 8–19 % low). A stiffness that scales with E·d² cannot close the gap uniformly, so it is
-    not a units slip; the paper's leg lengths (actuator plus joints) and section model are not
-    given. Tolerance: 20 % of the printed values; our own values are pinned to 1 kN/mm.
+    not a units slip: the spreads differ (1.91 and 1.50 against 2.04 and 1.23). The zero-pose
+    reading of L_i reproduces them (next test). Tolerance: 20 % of the printed values; our own
+    values are pinned to 1 kN/mm.
     """
     at_90 = maps[maps["elevation_deg"] == 90.0]["stiffness_kN_per_mm"]
     at_0 = maps[maps["elevation_deg"] == 0.0]["stiffness_kN_per_mm"]
@@ -46,6 +47,32 @@ def test_stiffness_ranges_against_figs_9_and_10(maps):
     np.testing.assert_allclose([at_90.min(), at_90.max(), at_0.min(), at_0.max()], [833.3, 1589.2, 763.6, 1148.7],
                                atol=1.0)
     assert maps["min_eigen_stiffness_kN_per_mm"].min() < at_0.min()  # a single index hides the weakest direction
+
+
+def test_zero_pose_leg_stiffness_reproduces_figs_9_and_10():
+    """Reading ``leg_stiffness_length: zero_pose`` (k_i = E A / l_i0): the shape and, with E fitted, the level.
+
+    The default (k_i = E A / L_i at each pose) spreads max/min 1.91 at 90° and 1.50 at 0°, against the
+    paper's 1860/910 = 2.04 and 1160/941 = 1.23, which no E changes. With each leg's zero-pose length
+    the spreads are 2.06 and 1.19 at any E. The level is then a uniform 8–12 % low at 210 GPa; the
+    paper gives no E, and E = 232 GPa (or steel with about 240 mm of rigid joint ends, not modelled)
+    puts all four ends within 3 % of the printed ones: 928–1910 and 950–1133 kN/mm.
+    """
+    reading = QTTSectionProblem({"leg_stiffness_length": "zero_pose"})
+    fitted = QTTSectionProblem({"leg_stiffness_length": "zero_pose", "material": {"youngs_modulus_GPa": 232.0}})
+    ends = {}
+    for name, problem in (("reading", reading), ("fitted", fitted)):
+        table = pd.DataFrame(problem.stiffness_maps(PAPER_DIAMETERS))
+        at = [table[table["elevation_deg"] == e]["stiffness_kN_per_mm"] for e in (90.0, 0.0)]
+        ends[name] = np.array([at[0].min(), at[0].max(), at[1].min(), at[1].max()])
+    paper = np.array([910.0, 1860.0, 941.0, 1160.0])
+    for values in ends.values():  # the spreads, independent of E
+        assert values[1] / values[0] == pytest.approx(paper[1] / paper[0], rel=0.01)
+        assert values[3] / values[2] == pytest.approx(paper[3] / paper[2], rel=0.035)
+    np.testing.assert_allclose(ends["fitted"] / ends["reading"], 232.0 / 210.0, rtol=1e-9)
+    np.testing.assert_allclose(ends["fitted"], paper, rtol=0.03)
+    np.testing.assert_allclose(ends["fitted"], [928.1, 1910.1, 949.7, 1132.7], atol=1.0)
+    assert reading.modelling_choices()["leg_stiffness_length"] == "E A / l_i0, the zero-pose leg length"
 
 
 def test_stiffness_matrix_is_spd_and_solves_the_load(problem):
