@@ -13,6 +13,8 @@
     problem = optim.load_problem("qtt", parameters={"payload_mass_kg": 3500.0})
     objectives, constraints, feasible = problem.evaluate_design(problem.reference_design)
     front = optim.compare_fronts(["results/qtt/mine", "results/qtt/run-…"])   # DataFrame
+    chosen = optim.pick_design("results/qtt/mine", knee=True, out="design.yaml")   # dict: design, objectives…
+    optim.write_report("results/qtt/mine", design="design.yaml")            # results/qtt/mine/report/report.html
 
 The command line is a thin layer over these functions (``optim run`` is :func:`run` with a run
 directory). Errors are the same :class:`~optim.errors.InputError` subclasses with the same one-line
@@ -179,5 +181,29 @@ def compare_fronts(fronts: Sequence[str | Path], *, senses: Mapping[str, str] | 
     return table
 
 
-__all__ = ["Progress", "RunResult", "assemble_config", "compare_fronts", "load_problem", "override_strings", "run",
-           "to_pymoo"]
+def pick_design(run_dir: str | Path, *, knee: bool = False, weights: str | None = None, limits: str | None = None,
+                row: int | None = None, out: str | Path | None = None) -> dict[str, Any]:
+    """``optim pick``: one design of a run's front (the knee unless another rule is given, :mod:`optim.pick`).
+
+    Returns what design.yaml holds (``design``, ``objectives``, ``constraints``, ``picked``…), and writes
+    that file too when ``out`` is given; ``weights`` and ``limits`` are the CLI's ``NAME=W,…`` and
+    ``NAME<=V,…``. A tie or an empty selection raises :class:`~optim.errors.InputError`.
+    """
+    from optim.pick import design_document, pick, read_run_front, write_design_file
+
+    chosen = pick(read_run_front(Path(run_dir)), knee=knee, weights=weights, limits=limits, row=row)
+    if out is not None:
+        write_design_file(chosen, Path(out))
+    return design_document(chosen)
+
+
+def write_report(target: str | Path, *, design: str | Path | None = None, out: str | Path | None = None) -> Path:
+    """``optim report``: a run's (or a sweep's) self-contained report.html; returns its path."""
+    from optim.report import write_report as write
+
+    written = write(Path(target), None if design is None else Path(design), None if out is None else Path(out))
+    return next(iter(written))
+
+
+__all__ = ["Progress", "RunResult", "assemble_config", "compare_fronts", "load_problem", "override_strings",
+           "pick_design", "run", "to_pymoo", "write_report"]

@@ -36,8 +36,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return EXIT_BAD_INPUT
     handlers = {"run": cmd_run, "evaluate": cmd_evaluate, "analyze": cmd_analyze, "compare": cmd_compare,
-                "sweep": cmd_sweep, "plot": cmd_plot, "bench": cmd_bench, "list": cmd_list,
-                "init": cmd_init, "describe": cmd_describe, "check": cmd_check}
+                "sweep": cmd_sweep, "plot": cmd_plot, "pick": cmd_pick, "report": cmd_report, "bench": cmd_bench,
+                "list": cmd_list, "init": cmd_init, "describe": cmd_describe, "check": cmd_check}
     try:
         with interrupts.handling():
             return handlers[args.command](args)
@@ -145,6 +145,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 def choose_design(args: argparse.Namespace, problem, loaded) -> tuple[dict[str, float], str]:
     """The design of --design, --from-csv/--row or the config's reference_design, validated."""
     from optim.designs import design_from_csv, parse_design_argument
+    from optim.pick import is_design_file, read_design_file
 
     if args.design is not None and args.from_csv is not None:
         raise InputError("--design and --from-csv: give one of them, not both")
@@ -153,6 +154,9 @@ def choose_design(args: argparse.Namespace, problem, loaded) -> tuple[dict[str, 
     if problem.is_analysis and args.design is None and args.from_csv is None:
         return {}, f"{loaded.path} (no design variables)"
     if args.design is not None:
+        if is_design_file(args.design):
+            where = f"--design {args.design}"
+            return problem.check_design(read_design_file(Path(args.design), "--design"), where), where
         return problem.check_design(parse_design_argument(args.design), "--design"), "--design"
     if args.from_csv is not None:
         row = args.row or 0
@@ -337,89 +341,40 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
-    import pandas as pd
-
-    from optim.compare import load_fronts, recorded_bounds
-    from optim.plotting import axis_label, pareto_figure, save_figure
-    from optim.results import PARETO_CSV, new_directory, read_run_info
+    from optim.compare import load_fronts
+    from optim.results import new_directory
+    from optim.run_figures import write_front_figures
 
     paths, senses = _fronts_and_senses(args, args.runs, "plot")
     fronts = load_fronts(paths, senses, args.allow_partial)
     # a figure of several runs belongs to none of them: results/plots/plot-<time>
     out = args.out or new_directory(Path("results") / "plots", "plot")
-    out.mkdir(parents=True, exist_ok=True)
-    infos = {run: read_run_info(run) for run in (p if p.is_dir() else p.parent for p in paths)}
-    runs = [r for r, info in infos.items() if (r / PARETO_CSV).is_file() and info is not None]
-    described = {o["name"]: o for r in runs for o in (infos[r] or {}).get("objectives", [])
-                 if isinstance(o, dict) and "name" in o}
-    first = fronts[0]
-    labels = [axis_label(n, s, described.get(n, {}).get("description"), described.get(n, {}).get("unit"))
-              for n, s in zip(first.objectives, first.senses, strict=True)]
-    written = save_figure(pareto_figure([(f.label, f.F) for f in fronts], first.objectives, first.senses, labels),
-                          out / "pareto.png", formats=args.format)
-    for run in runs:
-        written += _parallel_coordinates(run, out, first.objectives[0], labels[0], args.format)
-    histories = []
-    for run in runs:
-        history = pd.read_csv(run / "history.csv") if (run / "history.csv").exists() else pd.DataFrame()
-        if {"generation", "evaluations", "hypervolume"} <= set(history.columns):
-            histories.append((run.name, history, recorded_bounds(run)))
-    if histories:
-        written += _convergence(histories, out, args.x, args.format)
-    for path in written:
+    for path in write_front_figures(fronts, paths, out, args.x, args.format):
         print(f"wrote {path}")
     print("problem-specific figures (leg forces, stiffness maps, RMS curves, tensions, error sensitivities): "
           "`optim analyze CONFIG`")
     return EXIT_OK
 
 
-def _parallel_coordinates(run: Path, out: Path, colour_by: str, colour_label: str, formats) -> list[Path]:
-    """parallel_<run>: the run's front in its design variables, each within its bounds (from config.yaml)."""
-    import pandas as pd
+def cmd_pick(args: argparse.Namespace) -> int:
+    from optim.pick import pick, read_run_front, write_design_file
 
-    from optim.config import read_yaml_file
-    from optim.plotting import parallel_coordinates_figure, save_figure
-
-    config = read_yaml_file(run / "config.yaml") if (run / "config.yaml").is_file() else {}
-    bounds = ((config or {}).get("problem") or {}).get("variables") or {}
-    table = pd.read_csv(run / "pareto.csv")
-    names = [n for n in bounds if n in table.columns]
-    if not names or not len(table) or colour_by not in table.columns:
-        return []
-    lower = np.array([bounds[n][0] for n in names], float)
-    upper = np.array([bounds[n][1] for n in names], float)
-    figure = parallel_coordinates_figure(table[names].to_numpy(float), names, lower, upper,
-                                         table[colour_by].to_numpy(float), colour_label)
-    return save_figure(figure, out / f"parallel_{run.name}.png", formats=formats)
+    chosen = pick(read_run_front(args.run), knee=args.knee, weights=args.weights, limits=args.limit, row=args.row)
+    path = write_design_file(chosen, args.out)
+    values, front = chosen.values, chosen.front
+    print(f"picked row {chosen.row} of {args.run / 'pareto.csv'} ({len(front.table)} designs): {chosen.rule}")
+    for name, sense in zip(front.objectives, front.senses, strict=True):
+        print(f"  {name}  {values[name]:.6g}  ({sense})")
+    print(f"wrote {path}; use it with `optim evaluate CONFIG --design {path}` (also analyze, report)")
+    return EXIT_OK
 
 
-def _convergence(histories, out: Path, x: str, formats) -> list[Path]:
-    """convergence.png and convergence.csv: each run's hypervolume against its budget, on one normalisation if the
-    runs share their problem.hypervolume_bounds (else each is its own, and the figure says so)."""
-    import pandas as pd
+def cmd_report(args: argparse.Namespace) -> int:
+    from optim.report import write_report
 
-    from optim.atomic import atomic_write_text
-    from optim.plotting import convergence_figure, save_figure
-
-    bounds = [b for _, _, b in histories]
-    if all(b is not None and b == bounds[0] for b in bounds):
-        normalisation = "problem.hypervolume_bounds, the same for every run"
-    elif len(histories) == 1:
-        normalisation = "the run's own: its generations' union"
-    else:
-        normalisation = "each run's own union: heights not comparable"
-        print("note: plot: the runs record different (or no) problem.hypervolume_bounds, so each convergence curve "
-              "is normalised by its own run and their heights cannot be compared; give the config "
-              "problem.hypervolume_bounds", file=sys.stderr)
-    column = "evaluations" if x == "evaluations" else "generation"
-    figure = convergence_figure([(name, h[column].to_numpy(), h["hypervolume"].to_numpy()) for name, h, _ in histories],
-                                xlabel=x, normalisation=normalisation)
-    written = save_figure(figure, out / "convergence.png", formats=formats)
-    table = pd.concat([pd.DataFrame({"run": name, "generation": h["generation"], "evaluations": h["evaluations"],
-                                     "hypervolume": h["hypervolume"], "normalisation": normalisation})
-                       for name, h, _ in histories])
-    atomic_write_text(out / "convergence.csv", table.to_csv(index=False))
-    return [*written, out / "convergence.csv"]
+    for path, description in write_report(args.run, args.design, args.out).items():
+        print(f"wrote {path}: {description}")
+    return EXIT_OK
 
 
 def cmd_bench(args: argparse.Namespace) -> int:

@@ -24,6 +24,9 @@ examples:
   python -m optim evaluate configs/qtt.yaml --design r_B1_mm=2709.15,r_B2_mm=2885.22,...
   python -m optim evaluate configs/qtt.yaml --from-csv results/qtt/run-.../pareto.csv --row 0 --json
   python -m optim analyze configs/qtt.yaml --out results/qtt/table3
+  python -m optim pick results/qtt/run-… --knee --out design.yaml
+  python -m optim analyze configs/qtt.yaml --design design.yaml
+  python -m optim report results/qtt/run-… --design design.yaml
   python -m optim list
 
 exit codes: 0 done, 1 run failed, 2 bad input, 130 interrupted"""
@@ -116,8 +119,9 @@ def build_parser() -> argparse.ArgumentParser:
                             "e.g. --set algorithm.pop_size=50")
 
     def add_design(p: argparse.ArgumentParser, default_text: str) -> None:
-        p.add_argument("--design", metavar="NAME=VALUE,…",
-                       help=f"the design, every variable by name in its unit ({default_text})")
+        p.add_argument("--design", metavar="NAME=VALUE,…|FILE",
+                       help=f"the design, every variable by name in its unit, or a design file written by "
+                            f"`optim pick` ({default_text})")
         p.add_argument("--from-csv", metavar="FILE", type=Path,
                        help="take the design from a row of a CSV with the variables as columns (a pareto.csv)")
         p.add_argument("--row", type=int, default=None, metavar="N",
@@ -235,6 +239,40 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--format", type=figure_formats, default=("png",), metavar="png,svg,pdf",
                     help="figure formats, separated by commas (default png)")
     pl.add_argument("--allow-partial", action="store_true", help="plot runs that were interrupted")
+
+    pk = sub.add_parser("pick", help="choose one design of a run's front and write it as design.yaml",
+                        description="Choose one design of a run's front: the knee (nearest to the ideal point of "
+                                    "the front normalised per objective), Deb's pseudo-weights, limits on any "
+                                    "column, or a row. Only feasible rows are considered, in the objectives' own "
+                                    "senses. Writes a design file (variables by name with units, objectives, "
+                                    "constraints, the run and the rule) that evaluate, analyze, report and "
+                                    "design_from accept. A tie or an empty selection is an error (exit 2).")
+    pk.add_argument("run", type=Path, metavar="RUN", help="a completed run directory, e.g. results/qtt/run-…")
+    pk.add_argument("--knee", action="store_true",
+                    help="the compromise design: nearest to the ideal point of the normalised front (default rule)")
+    pk.add_argument("--weights", metavar="NAME=W,…",
+                    help="the design whose pseudo-weights are nearest to these (unnamed objectives weigh 0), "
+                         "e.g. max_leg_force_kN=0.7,max_condition_number=0.3")
+    pk.add_argument("--limit", metavar="NAME<=V,…",
+                    help="only designs meeting every limit (NAME<=V or NAME>=V on any column of pareto.csv); "
+                         "among them the best of the one objective left unlimited, else the knee (or --weights)")
+    pk.add_argument("--row", type=int, metavar="N", help="row N of pareto.csv (0 = first data row)")
+    pk.add_argument("--out", type=Path, default=Path("design.yaml"), metavar="FILE",
+                    help="the design file to write (default design.yaml; replaced if it exists)")
+
+    rp = sub.add_parser("report", help="one self-contained, interactive HTML report of a run or a sweep",
+                        description="Write report.html: the front (hover a point for its variables and "
+                                    "objectives with units), parallel coordinates, convergence, the run's metadata "
+                                    "and, for the design of --design, the problem's own analysis. A sweep "
+                                    "directory gives its cases' comparison table and their fronts overlaid. The "
+                                    "page works offline (the plotting library is embedded) and every figure is "
+                                    "also written as a PNG beside it.")
+    rp.add_argument("run", type=Path, metavar="RUN_OR_SWEEP",
+                    help="a completed run directory, or a sweep directory (holding summary.csv)")
+    rp.add_argument("--design", type=Path, metavar="FILE",
+                    help="a design file of `optim pick`: highlighted on the front and analysed (default: the knee)")
+    rp.add_argument("--out", type=Path, metavar="DIR",
+                    help="where report.html and its PNGs go (default RUN/report; its files are replaced)")
 
     be = sub.add_parser("bench", help="evaluation speed against its baselines, as ratios (BENCHMARKS.md)",
                         description="Measure, in this process, the batch evaluation of each problem against a "

@@ -775,7 +775,7 @@ configs/106_section_design_from_bad_fragment.yaml:
   base: qtt_section.yaml
   set: {problem.parameters.geometry.design_from: tests/corpus/csv/021_design_from_target.csv#line=2}
   command: evaluate {file}
-  error: '{file}: problem.parameters.geometry.design_from: got ''tests/corpus/csv/021_design_from_target.csv#line=2'', expected ''path/to/pareto.csv#row=N'''
+  error: '{file}: problem.parameters.geometry.design_from: got ''tests/corpus/csv/021_design_from_target.csv#line=2'', expected ''path/to/pareto.csv#row=N'' or a design.yaml'
 
 configs/107_section_design_from_row_out_of_range.yaml:
   about: design_from a row the file does not have
