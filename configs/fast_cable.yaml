@@ -52,9 +52,9 @@ problem:
     anchor_order: true
     cable_clearance: false
   reference_design:                     # §3.1 (B3 at 0°, the blank in print; α = 46° has no role)
-    anchor_radius_m: 280.0
-    upper_anchor_height_m: 105.0
-    lower_anchor_height_m: 90.0
+    anchor_radius_m: 280.0              # R of §3.1
+    upper_anchor_height_m: 105.0        # §3.1: A1–A3 at Z = 105 m in the frame OXYZ, where §1 and §3.3.1 put the
+    lower_anchor_height_m: 90.0         # feed at Z = −160 cos Za: heights from the sphere centre (A4–A6: 90 m)
     cabin_upper_radius_m: 0.5           # rr, B4–B6
     cabin_lower_radius_m: 6.0           # r, B1–B3
     cabin_upper_height_m: 6.4

@@ -4,6 +4,16 @@
 #   python -m optim run configs/fast_reflector.yaml
 #   python -m optim run configs/fast_reflector.yaml --set 'algorithm={name: nlp, n_levels: 10}'
 #   python -m optim analyze configs/fast_reflector.yaml --out results/fast_reflector/figures
+# The self-consistent model: every panel is where its 3-PSS puts it, in 1D and in 2D alike. The paper's
+# own count fixes where the supports are: a union driven plate carries one link of each of the three panels
+# meeting at a node, so there are as many actuators as panels (§2); only the hexagons' corners are shared by
+# three panels, so the supports point at corners and M is measured to the corner, r = sl - M, as eq (29)
+# prints it. The 2D error is taken over the panel as the mechanism places it (eq 30-37). Under this model
+# the paper's figures do not come out: at sl = 7.5 m the 1D RMS is 5.00 mm (Fig 7: 3.75 mm), the 2D is
+# below the 1D (x0.59; §5.2.4: above), and the largest side length meeting 3.75 mm is 6.56 m in 1D and
+# 8.39 m in 2D (Fig 9, §6: below 7.0 m).
+# configs/fast_reflector_paper.yaml takes the two readings under which they do (3.67 mm, x1.32, 6.67 m);
+# problems/fast_reflector/readings.py explains both, and the README tabulates them.
 problem:
   name: fast_reflector
   parameters:
@@ -12,13 +22,10 @@ problem:
                                     # 300 m rim on the sphere; the RMS changes by ≤ 3.5 % between the three)
     aperture_diameter_m: 300.0      # panel centres over 0 ... 150 m of the meridian; the panel count's cap
     edge_margin_m: 0.5              # M of eq (29): r = sl - M
-    # The paper's figures (Fig 7, Fig 9, §6) come out under the two readings below; the self-consistent
-    # model (the 2D arc where the 3-PSS puts it, eq 30) is arc_position: mechanism, edge_margin_to: corner,
-    # and puts the 2D error *below* the 1D (problems/fast_reflector/readings.py explains both).
-    edge_margin_to: side            # M to the hexagon's side ("to the reflector unit edge"): r = sqrt(3)/2 sl - M;
-                                    # corner: r = sl - M as eq (29) prints it
-    arc_position: through_supports  # 2D: the arc through the section's supports at +-r on the paraboloid, the
-                                    # closed region of Fig 5a / eq (36); mechanism: where the 3-PSS puts it
+    edge_margin_to: corner          # M to the hexagon's corner, where the supports point (§2: three panels share
+                                    # each union node): r = sl - M, eq (29) as printed; side: r = sqrt(3)/2 sl - M
+    arc_position: mechanism         # 2D: the panel where its 3-PSS puts it (eq 30-33), as the 1D; through_supports:
+                                    # an arc through the paraboloid points at +-r (Fig 5a, eq 36), not a pose
     base_radius_ratio: 1.0          # R = r (eq 29)
     link_length_ratio: 0.5          # r = 2l (eq 29); the fitting error hardly depends on l (≈ 1e-4 mm)
     design_variables: [side_length_m]   # add edge_margin_m to optimise M too (then prefer error_span: panel)
@@ -30,7 +37,8 @@ problem:
       model: worst_case             # per panel the worst of the 8 sign patterns; or all_equal (δz = [1, 1, 1] mm)
     max_stroke_mm: 700.0            # actuator travel from the base sphere (the largest |ΔK| is 654 mm)
     requirement_mm: 3.75            # 5 GHz: λ/16
-    requirement_measure: rms_2d_mm  # used by the meets_requirement constraint (off below)
+    requirement_measure: rms_2d_mm  # used by the meets_requirement constraint (off below): with it on, the
+                                    # largest side length meeting 3.75 mm is 8.39 m in 2D (6.56 m with rms_1d_mm)
     panel_nodes: 24                 # Gauss-Legendre nodes over the panel centres
     ray_nodes: 32                   # Gauss-Legendre nodes over a panel's section (2D error)
     newton_iterations: 4            # forward kinematics (eq 8); 2 already reach 1e-12 m
@@ -44,12 +52,12 @@ problem:
     actuator_stroke: true
     forward_kinematics: true
     meets_requirement: false        # true: requirement_measure <= requirement_mm
-  reference_design: {side_length_m: 7.5}   # §5.1.5: the paper reads 3.75 mm (1D) at 7.5 m
+  reference_design: {side_length_m: 7.5}   # §5.1.5: the paper reads 3.75 mm (1D) at 7.5 m; here 5.00 mm
   # a fixed box for the hypervolume (history.csv, run.json, compare): ideal → 0, nadir → 1, reference
   # point 10 % beyond the nadir; every run of this config is measured alike, so runs compare by it
   hypervolume_bounds:
-    ideal: {rms_2d_mm: 1, n_panels: 280}
-    nadir: {rms_2d_mm: 9, n_panels: 1850}
+    ideal: {rms_2d_mm: 0.5, n_panels: 280}
+    nadir: {rms_2d_mm: 6, n_panels: 1850}
 
 algorithm:
   name: nsga2

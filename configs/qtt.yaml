@@ -9,6 +9,8 @@ problem:
     gravity_m_s2: 9.8         # eq (17)
     centre_of_mass_mm: [0.0, 0.0, 0.0]   # in the platform frame; the paper uses the centre
     elevation_deg: [5.0, 88.0]           # 90° = zenith
+    # gravity in the base frame: -(cos φ x_B + sin φ z_B), as §3 describes (eq 8 with φ from the zenith);
+    # add gravity_direction: eq_8_as_printed for eq (8) literally (gravity along x_B at zenith)
     workspace:                # Table 1: ±300 mm surge/sway/heave, ±5° pitch/yaw
       x_mm: [-300.0, 300.0]
       y_mm: [-300.0, 300.0]

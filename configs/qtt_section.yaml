@@ -29,7 +29,8 @@ problem:
     workspace:                          # Table 1, a 3-point grid on each of the five axes (243 poses)
       sampling: grid
       points_per_axis: 3
-    material:                           # not in the paper: structural steel
+    material:                           # E (eq 11), ρ (eq 20), [σ] (§5.2.1): not in the paper; structural steel,
+                                        # not fitted to Figs 9-10 (the stiffness scales with E, the mass with ρ)
       youngs_modulus_GPa: 210.0
       density_kg_m3: 7850.0
       allowable_stress_MPa: 160.0

@@ -241,9 +241,14 @@ def gravity_direction(elevation: ca.SX) -> ca.SX:
     ``ĝ_B(φ) = −(cos φ·x̂_B + sin φ·ẑ_B)``: at zenith gravity points along −z_B (base near
     horizontal, the steep legs 1–4 carry the load), at the horizon along −x_B, the axis
     perpendicular to the elevation axis y_B (the nearly horizontal legs 5–6 carry it).
-    This is the direction [QTT] §3 describes; eq (8)'s ``T_φ·[0, 0, g]`` would put gravity along
-    x_B at zenith (docs/design.md §8). The sign of the x component is the one for which the published
-    figures (Fig 8: −18.9 … 15.8 kN, two legs changing force direction) are reproduced.
+    This is the direction [QTT] §3 describes (the ``section_3`` reading, the default). It is eq (8)'s
+    rotation with φ measured from the zenith: the load of eq (17), ``F = m·[0, 0, 9.8]`` (what the legs
+    hold, ``G f = F``), turned by ``T_θ`` at θ = 90° − φ is ``m g (cos φ, 0, sin φ) = −m g ĝ_B(φ)``;
+    the sign of the x component is eq (8)'s (T_θ·ẑ has x and z of one sign). Eq (8) as printed (θ = φ,
+    ``eq_8_as_printed`` of the QTT parameters) gives ``−(sin φ·x̂_B + cos φ·ẑ_B)`` = ĝ_B(90° − φ): gravity
+    along x_B at zenith, contradicting §3 (docs/design.md §8; :func:`optim.problems.qtt.elevation_columns`).
+    Fig 8 does not tell the two apart (Table 3 at the zero pose: −18.86 … 14.98 kN, −19.02 … 14.98 kN
+    printed; the paper −18.9 … 15.8 kN); §3's load sharing does (tests/test_qtt.py).
     """
     return ca.vertcat(-ca.cos(elevation), 0, -ca.sin(elevation))
 

@@ -12,7 +12,9 @@ the reference design.
 
 The paper's published figures (Fig 8's leg-force range, the symmetric pairs, §3's load sharing at
 zenith and horizon) are reproduced, with stated tolerances, by tests/test_qtt.py; the README lists
-the values.
+the values. Gravity in the base frame is the direction §3 describes, which is eq (8) with φ measured
+from the zenith (``gravity_direction: section_3``; :func:`~optim.problems.platform.gravity_direction`
+derives it); ``eq_8_as_printed`` takes eq (8) literally, which puts gravity along x_B at zenith.
 """
 
 from __future__ import annotations
@@ -87,6 +89,24 @@ PARAMETERS = Struct("p", {
     "actuator_covariance": (6, 6),  # covariance of the actuator errors [m²]
 })
 
+#: readings of the gravity direction of eq (8) (``gravity_direction``; docs/design.md §8)
+GravityReading = Literal["section_3", "eq_8_as_printed"]
+#: run.json's ``gravity_direction_base_frame`` for each reading of eq (8) (``gravity_direction``)
+GRAVITY_DIRECTION_TEXT = {
+    "section_3": "-(cos(elevation) x_B + sin(elevation) z_B); 90 deg = zenith",
+    "eq_8_as_printed": "-(sin(elevation) x_B + cos(elevation) z_B); 90 deg = zenith; eq (8) as printed",
+}
+
+
+def elevation_columns(reading: GravityReading) -> tuple[int, int]:
+    """The columns of a ``[·_cos, ·_sin]`` output (``gravity_wrench_basis``) that multiply cos φ and sin φ.
+
+    ``section_3``: ``(0, 1)``, the basis as built. ``eq_8_as_printed``: ``(1, 0)``, since its gravity at
+    elevation φ is :func:`~optim.problems.platform.gravity_direction` at 90° − φ: ``w_cos sin φ + w_sin cos φ``.
+    """
+    return (0, 1) if reading == "section_3" else (1, 0)
+
+
 #: Table 3 of the paper (the published NSGA-II optimum)
 TABLE_3_DESIGN = {
     "r_B1_mm": 2709.15, "r_B2_mm": 2885.22, "h_B_mm": 1280.37, "h_PB_mm": 2038.96,
@@ -106,6 +126,11 @@ class QTTParameters(StrictModel):
         description="payload centre of mass in the platform frame; the paper puts it at the centre",
     )
     elevation_deg: ElevationRange = Field(default=(5.0, 88.0), description="elevation range, 90° = zenith")
+    gravity_direction: GravityReading = Field(
+        default="section_3",
+        description="gravity in the base frame: section_3, −(cos φ x_B + sin φ z_B) as §3 describes (eq 8 with φ "
+                    "from the zenith); eq_8_as_printed, −(sin φ x_B + cos φ z_B), eq (8) literally "
+                    "(optim.problems.platform.gravity_direction)")
     workspace: PlatformWorkspace = Field(default_factory=PlatformWorkspace)
     characteristic_length_mm: Float | None = Field(
         default=None, gt=0, description="length homogenising the Jacobian; default r_P"
@@ -172,7 +197,9 @@ def design_pose_function(spectral: bool = False) -> ca.Function:
     R = Rz·Ry·Rx); ``p`` the fixed parameters by name (:data:`PARAMETERS`).
 
     Outputs: ``length_ratio`` (6) leg length over its zero-pose length; ``forces`` (6×2) leg
-    forces [N] per unit cos φ and sin φ, so that f(φ) = forces[:,0] cos φ + forces[:,1] sin φ;
+    forces [N] per unit cos φ and sin φ, so that f(φ) = forces[:,0] cos φ + forces[:,1] sin φ with
+    the §3 gravity direction (the columns swap for ``gravity_direction: eq_8_as_printed``,
+    :func:`elevation_columns`);
     ``J_h`` (6×6) the homogenised Jacobian; ``kappa_F`` its Frobenius condition measure;
     ``pose_sigma`` (6) and ``pose_worst`` (6) the r.m.s. and worst-case pose errors [m, rad] from
     actuator errors (Schwab 1992 eq 8–10 through J⁻¹ = (Gᵀ)⁻¹; rotations about the base axes).
@@ -342,7 +369,9 @@ class QTTDimensionalProblem(ModelProblem):
         """
         par = self.parameters
         lo, hi = np.deg2rad(par.elevation_deg)
-        push, pull = elevation_peaks(xp.column(raw["forces"], 0, 2), xp.column(raw["forces"], 1, 2), lo, hi, xp)
+        cos_column, sin_column = elevation_columns(par.gravity_direction)
+        push, pull = elevation_peaks(xp.column(raw["forces"], cos_column, 2), xp.column(raw["forces"], sin_column, 2),
+                                     lo, hi, xp)
         rmin, rmax = par.leg_length_ratio
         rows = self._rotation_rows
         position = slice(0, 3)
@@ -393,12 +422,13 @@ class QTTDimensionalProblem(ModelProblem):
         X = {k: np.array([v]) for k, v in design.items()}
         forces = self.evaluate_points(X, np.zeros((1, 6)))["forces"][0, 0]
         phi = np.deg2rad(np.asarray(elevations_deg, dtype=float))[:, None]
-        return (forces[:, 0] * np.cos(phi) + forces[:, 1] * np.sin(phi)) * KN
+        cos_column, sin_column = elevation_columns(self.parameters.gravity_direction)
+        return (forces[:, cos_column] * np.cos(phi) + forces[:, sin_column] * np.sin(phi)) * KN
 
     def modelling_choices(self) -> dict[str, object]:
         par = self.parameters
         return {
-            "gravity_direction_base_frame": "-(cos(elevation) x_B + sin(elevation) z_B); 90 deg = zenith",
+            "gravity_direction_base_frame": GRAVITY_DIRECTION_TEXT[par.gravity_direction],
             "moment_reference_point": "platform centre q; payload centre of mass at R*centre_of_mass_mm",
             "leg_force_sign": "positive = compression (leg pushes the platform)",
             "characteristic_length_mm": self.characteristic_length_m / MM,

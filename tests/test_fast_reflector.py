@@ -31,6 +31,7 @@ from tests.helpers import cli_error
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "configs" / "fast_reflector.yaml"
+PAPER_CONFIG = ROOT / "configs" / "fast_reflector_paper.yaml"
 MEASURES = ["rms_1d_mm", "rms_2d_mm", "rms_1d_composite_mm", "rms_2d_composite_mm"]
 K, F = 300.0, 0.467 * 300.0
 #: the paper's mechanism at sl = 7.5 m: r = sl − M = 7 m, R = r, l = r/2 (eq 29)
@@ -44,8 +45,14 @@ def problem() -> FASTReflectorProblem:
 
 @pytest.fixture(scope="module")
 def config_problem() -> FASTReflectorProblem:
-    """The problem as configs/fast_reflector.yaml sets it (the readings that give the paper's figures)."""
+    """The problem as configs/fast_reflector.yaml sets it (the self-consistent model, the parameters' defaults)."""
     return assemble(CONFIG).problem
+
+
+@pytest.fixture(scope="module")
+def paper_problem() -> FASTReflectorProblem:
+    """The problem as configs/fast_reflector_paper.yaml sets it (the readings that give the paper's figures)."""
+    return assemble(PAPER_CONFIG).problem
 
 
 @pytest.fixture(scope="module")
@@ -277,7 +284,7 @@ def test_rms_hardly_depends_on_the_focal_length():
 
     The errors come from the sphere–paraboloid curvature mismatch, which the three values change
     little: at 7.5 m every measure moves by less than 3 % in the self-consistent model (at most
-    +2.8 %, the 1D) and by less than 3.5 % in the config's reading (at most +3.5 %, its 2D, whose
+    +2.8 %, the 1D) and by less than 3.5 % in the paper's reading (at most +3.5 %, its 2D, whose
     arc through C(±r) follows the paraboloid's own points). Tolerances: the stated bounds.
     """
     def change(settings: dict) -> list[float]:
@@ -420,8 +427,43 @@ def test_2d_against_1d_under_every_reading(reading, monkeypatch):
         assert np.all((ratio > 1.06) & (ratio < 1.16)), ratio.tolist()
 
 
-def test_the_configs_reading_reproduces_figs_7_and_9(config_problem):
-    """configs/fast_reflector.yaml (M to the hexagon's side, the 2D arc through the supports) against the paper.
+def test_default_config_is_self_consistent(config_problem):
+    """configs/fast_reflector.yaml is the self-consistent model, and the parameters' defaults are the same.
+
+    M to the hexagon's corner (r = sl − M, eq 29 as printed; §2's union nodes shared by three
+    panels) and the 2D error over the panel where its 3-PSS puts it (eq 30–37):
+
+    | statement                                   | paper           | here     |
+    |---------------------------------------------|-----------------|----------|
+    | 1D RMS at sl = 7.5 m (Fig 7, §5.1.5)         | 3.75 mm         | 4.999 mm |
+    | 2D RMS against the 1D (§5.2.4)               | above           | ×0.590   |
+    | largest sl meeting 3.75 mm in 1D (§6)        | 7.5 m meets it  | 6.563 m  |
+    | largest sl meeting 3.75 mm in 2D (Fig 9, §6) | below 7.0 m     | 8.394 m  |
+
+    Tolerances: ±0.005 mm on the 1D value, ±0.005 on the ratio, ±0.005 m on the limits — the
+    figures as quoted (5.00 mm, ×0.59, 6.56 m, 8.39 m) to their last digit. The quadrature is far
+    inside them: 200 panel nodes and 400 ray nodes instead of 24 and 32 leave the 1D value and its
+    limit unchanged to 1e-5, and move the 2D by 0.0025 mm (0.08 %; |Δe| changes sign within the
+    section, which Gauss–Legendre integrates slowly), the ratio by 5e-4 and the 2D limit by 3 mm;
+    the smoothing (ε = 0.01 mm) moves the 2D by 4e-5 mm.
+    """
+    table = config_problem.rms_table(np.arange(4.0, 10.0 + 1e-9, 0.25))
+    at_7_5 = table.set_index("side_length_m").loc[PAPER_SIDE_LENGTH_M]
+    assert at_7_5["rms_1d_mm"] == pytest.approx(5.00, abs=0.005)
+    assert at_7_5["rms_2d_mm"] / at_7_5["rms_1d_mm"] == pytest.approx(0.59, abs=0.005)
+    assert np.all(table["rms_2d_mm"] < table["rms_1d_mm"])  # §5.2.4's "above" does not hold in this model
+    assert config_problem.largest_side_length("rms_1d_mm") == pytest.approx(6.56, abs=0.005)
+    assert config_problem.largest_side_length("rms_2d_mm") == pytest.approx(8.39, abs=0.005)
+    # the code's defaults (no key given) are the same model: the config only writes them out
+    par = config_problem.parameters
+    assert (par.edge_margin_to, par.arc_position) == ("corner", "mechanism")
+    assert par == FASTReflectorProblem().parameters
+    defaults = FASTReflectorProblem().rms_table(np.array([PAPER_SIDE_LENGTH_M]))
+    np.testing.assert_allclose(defaults[MEASURES].iloc[0], at_7_5[MEASURES], rtol=1e-12)
+
+
+def test_paper_reading_reproduces_fig7_fig9(paper_problem):
+    """configs/fast_reflector_paper.yaml (M to the hexagon's side, the 2D arc through the supports) against the paper.
 
     | statement                                   | paper           | here     |
     |---------------------------------------------|-----------------|----------|
@@ -434,7 +476,11 @@ def test_the_configs_reading_reproduces_figs_7_and_9(config_problem):
     leaves the panel distribution open (the discrete tiling gives less: the test below); the limits
     are pinned to 1 mm of side length.
     """
-    problem = config_problem
+    problem = paper_problem
+    par = problem.parameters
+    assert (par.edge_margin_to, par.arc_position) == ("side", "through_supports")
+    assert par.model_copy(update={"edge_margin_to": "corner", "arc_position": "mechanism"}) == \
+        FASTReflectorProblem().parameters  # the two readings are all it changes
     table = problem.rms_table(np.arange(4.0, 10.0 + 1e-9, 0.25))
     at_7_5 = table.set_index("side_length_m").loc[7.5]
     assert at_7_5["rms_1d_mm"] == pytest.approx(3.667, abs=0.005)
@@ -453,21 +499,22 @@ def test_the_configs_reading_reproduces_figs_7_and_9(config_problem):
     assert limits["rms_1d_mm"] > PAPER_SIDE_LENGTH_M and limits["rms_2d_mm"] < PAPER_LIMIT_2D_M
 
 
-def test_discrete_tiling_of_the_config_at_7_5_m(config_problem):
-    """The discrete check (rms_discrete.csv): the meridian tiled from the vertex at 1.5 sl, at sl = 7.5 m.
+def test_discrete_tiling_of_the_paper_reading_at_7_5_m(paper_problem):
+    """The discrete check (rms_discrete.csv) of configs/fast_reflector_paper.yaml: the meridian tiled from the
+    vertex at 1.5 sl, at sl = 7.5 m.
 
     27 panels over the profile (14 from the vertex to the rim); RMS 3.431 mm (1D), 4.528 mm (2D),
     4.271 mm and 5.366 mm with the 1 mm actuator errors; at this side length both pure measures lie
     below the continuous distribution's (the objectives), as the discrete count jumps with sl.
     Tolerance 1e-3 mm (the CSV's 6 decimals are reproducible far below it).
     """
-    frame, _ = config_problem.discrete_panels(7.5)
+    frame, _ = paper_problem.discrete_panels(7.5)
     assert len(frame) == 14 and bool(frame["fk_converged"].all())
-    rms = config_problem.discrete_rms(frame)
+    rms = paper_problem.discrete_rms(frame)
     expected = {"rms_1d_mm": 3.431, "rms_2d_mm": 4.528, "rms_1d_composite_mm": 4.271, "rms_2d_composite_mm": 5.366}
     for name, value in expected.items():
         assert rms[name] == pytest.approx(value, abs=1e-3), name
-    continuous = config_problem.design_values({"side_length_m": 7.5})
+    continuous = paper_problem.design_values({"side_length_m": 7.5})
     assert rms["rms_1d_mm"] < continuous["rms_1d_mm"] and rms["rms_2d_mm"] < continuous["rms_2d_mm"]
 
 
@@ -650,7 +697,7 @@ def test_nsga2_run_gives_a_front(tmp_path, config_problem):
 
 def test_nlp_run_converges_and_finds_the_side_length_limit(tmp_path, config_problem):
     """The ε-constraint NLP: every subproblem Solve_Succeeded; with the requirement on, the fewest panels
-    are at the largest side length meeting 3.75 mm in 2D (6.669 m, to 1e-5 m)."""
+    are at the largest side length meeting 3.75 mm in 2D (8.394 m in the default model, to 1e-5 m)."""
     out = tmp_path / "nlp"
     assert main(["run", str(CONFIG), "--out", str(out), "--quiet", "--set", "algorithm={name: nlp, n_levels: 5}"]) == 0
     history = pd.read_csv(out / "history.csv")
@@ -667,36 +714,47 @@ def test_nlp_run_converges_and_finds_the_side_length_limit(tmp_path, config_prob
     assert best["side_length_m"] == pytest.approx(limit, abs=1e-5)
 
 
-def test_analyze_writes_the_rms_table_and_figures(tmp_path, capsys):
-    """`optim analyze`: rms.csv (sl 4–10 m), Figs 7 and 9 with the requirement, Fig 6, and the limits."""
+@pytest.mark.parametrize(("config", "line_1d", "line_2d", "limit_2d"), [
+    (CONFIG, "largest sl meeting it: 6.563 m (composite 5.838 m); 5.00 mm at 7.5 m (paper: 3.75 mm at 7.5 m)",
+     "largest sl meeting 3.75 mm: 8.394 m (composite 7.722 m); paper: below 7.0 m", 8.394),
+    (PAPER_CONFIG, "largest sl meeting it: 7.578 m (composite 6.742 m); 3.67 mm at 7.5 m (paper: 3.75 mm at 7.5 m)",
+     "largest sl meeting 3.75 mm: 6.669 m (composite 5.936 m); paper: below 7.0 m", 6.669),
+], ids=["default", "paper"])
+def test_analyze_writes_the_rms_table_and_figures(tmp_path, capsys, config, line_1d, line_2d, limit_2d):
+    """`optim analyze`: rms.csv (sl 4–10 m), Figs 7 and 9 with the requirement, Fig 6, and the limits.
+
+    The default config prints the self-consistent model's figures, the paper config the paper's
+    (test_default_config_is_self_consistent, test_paper_reading_reproduces_fig7_fig9).
+    """
     out = tmp_path / "fr"
-    assert main(["analyze", str(CONFIG), "--out", str(out), "--set", f"output.root={tmp_path / 'none'}"]) == 0
+    assert main(["analyze", str(config), "--out", str(out), "--set", f"output.root={tmp_path / 'none'}"]) == 0
     text = capsys.readouterr().out
-    assert "largest sl meeting it: 7.578 m (composite 6.742 m); 3.67 mm at 7.5 m (paper: 3.75 mm at 7.5 m)" in text
-    assert "largest sl meeting 3.75 mm: 6.669 m (composite 5.936 m); paper: below 7.0 m" in text
+    assert line_1d in text
+    assert line_2d in text
     table = pd.read_csv(out / "rms.csv")
     assert list(table.columns) == ["side_length_m", *MEASURES]
     assert table["side_length_m"].tolist() == pytest.approx(list(np.arange(4.0, 10.01, 0.25)))
     for name in ("rms_1d.png", "rms_2d.png", "fitting_errors.png"):
         assert (out / name).stat().st_size > 20_000
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["largest_side_length_meeting_requirement_m"]["rms_2d_mm"] == pytest.approx(6.669, abs=1e-3)
+    assert summary["largest_side_length_meeting_requirement_m"]["rms_2d_mm"] == pytest.approx(limit_2d, abs=1e-3)
     assert summary["forward_kinematics_failures"] == 0
     discrete = pd.read_csv(out / "rms_discrete.csv")
     assert np.any(np.diff(discrete["profile_panels"]) == 0)  # a discrete count is piecewise constant in sl
 
 
 def test_bad_geometry_is_a_one_line_config_error(capsys):
-    """A side-length bound that leaves r = sl − M ≤ 0, or design variables without the side length."""
-    message = cli_error(capsys, ["evaluate", str(CONFIG), "--set", "problem.variables.side_length_m=[0.4, 10]",
-                                 "--set", "problem.parameters.edge_margin_to=corner"])
+    """A side-length bound that leaves r = sl − M ≤ 0 (either edge-margin reading), error_span: panel with the
+    paper's arc through the supports, or design variables without the side length."""
+    message = cli_error(capsys, ["evaluate", str(CONFIG), "--set", "problem.variables.side_length_m=[0.4, 10]"])
     assert message.endswith("problem.variables.side_length_m: lower bound 0.4 m, expected more than the edge margin "
                             "M = 0.5 m (r = sl − M must stay positive, eq 29)")
-    message = cli_error(capsys, ["evaluate", str(CONFIG), "--set", "problem.variables.side_length_m=[0.55, 10]"])
-    assert message == (f"--set problem.variables.side_length_m=[0.55, 10] (on {CONFIG}): problem.variables."
+    message = cli_error(capsys, ["evaluate", str(PAPER_CONFIG), "--set",
+                                 "problem.variables.side_length_m=[0.55, 10]"])
+    assert message == (f"--set problem.variables.side_length_m=[0.55, 10] (on {PAPER_CONFIG}): problem.variables."
                        "side_length_m: lower bound 0.55 m, expected more than 0.5774 m, M/(√3/2) for the edge "
                        "margin M = 0.5 m (r = (√3/2) sl − M must stay positive, eq 29)")
-    message = cli_error(capsys, ["evaluate", str(CONFIG), "--set", "problem.parameters.error_span=panel"])
+    message = cli_error(capsys, ["evaluate", str(PAPER_CONFIG), "--set", "problem.parameters.error_span=panel"])
     assert message.endswith("problem.parameters.error_span: got 'panel' with arc_position 'through_supports', "
                             "expected 'supports': the arc through the supports closes its error region at them")
     message = cli_error(capsys, ["evaluate", str(CONFIG), "--set",

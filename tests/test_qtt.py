@@ -156,3 +156,33 @@ def test_gravity_wrench_basis_is_gravity_along_its_direction():
         wrench = basis[:, 0] * np.cos(phi) + basis[:, 1] * np.sin(phi)
         np.testing.assert_allclose(wrench[:3], 4000.0 * 9.8 * np.array(gravity_direction(phi)).ravel(), atol=1e-9)
         np.testing.assert_array_equal(wrench[3:], 0.0)
+
+
+def test_gravity_direction_eq_8_as_printed_is_section_3_at_the_complementary_elevation(problem):
+    """``gravity_direction: eq_8_as_printed``: eq (8)'s T_φ with φ the elevation, against the default (§3).
+
+    Eq (8) as printed turns the load by T_φ, eq (8) read with φ from the zenith by T_(90°−φ): the
+    literal reading at φ is the default at 90° − φ, exactly (to 1e-9 kN, round-off). So at zenith
+    it loads legs 5–6 as the default does at the horizon (−19.10 kN), contradicting §3 (legs 1–4
+    bear the zenith load). Fig 8 does not tell the two apart: over 5°–88° at the zero pose the
+    literal reading spans −19.02 … 14.98 kN (the default −18.86 … 14.98, the paper −18.9 … 15.8),
+    legs 5–6 again the only ones changing direction; §3 does. The objective (exact in elevation)
+    reads the same swapped columns: it equals the largest |f| on a 0.01° grid to 1e-3 kN.
+    """
+    literal = QTTDimensionalProblem({"gravity_direction": "eq_8_as_printed"})
+    angles = np.array([0.0, 5.0, 37.0, 88.0, 90.0])
+    np.testing.assert_allclose(literal.leg_forces_vs_elevation(TABLE_3_DESIGN, angles),
+                               problem.leg_forces_vs_elevation(TABLE_3_DESIGN, 90.0 - angles), rtol=0, atol=1e-9)
+    zenith = literal.leg_forces_vs_elevation(TABLE_3_DESIGN, np.array([90.0]))[0]
+    assert np.all(np.abs(zenith[4:]) > 2 * np.abs(zenith[:4]).max())  # legs 5–6, not 1–4: not §3
+    forces = literal.leg_forces_vs_elevation(TABLE_3_DESIGN, ELEVATIONS)
+    assert (forces.min(), forces.max()) == pytest.approx((-19.02, 14.98), abs=0.01)
+    assert [bool(np.any(f > 0) and np.any(f < 0)) for f in forces.T] == [False] * 4 + [True] * 2
+    zero_pose = {axis: [0.0, 0.0] for axis in ("x_mm", "y_mm", "z_mm", "rot_x_deg", "rot_y_deg")}
+    at_zero = QTTDimensionalProblem({"workspace": zero_pose, "gravity_direction": "eq_8_as_printed"})
+    exact = at_zero.evaluate_design(TABLE_3_DESIGN)[0]["max_leg_force_kN"]
+    assert exact == pytest.approx(np.abs(literal.leg_forces_vs_elevation(
+        TABLE_3_DESIGN, np.linspace(5.0, 88.0, 8301))).max(), abs=1e-3)
+    assert literal.modelling_choices()["gravity_direction_base_frame"].startswith("-(sin(elevation) x_B")
+    assert problem.modelling_choices()["gravity_direction_base_frame"] == (
+        "-(cos(elevation) x_B + sin(elevation) z_B); 90 deg = zenith")

@@ -9,10 +9,11 @@ r = sl − M with M = 0.5 m, R = r and l = r/2 (eq 29), the actuator input error
 Every reading of :mod:`~optim.problems.fast_reflector.readings` is one field here, with the options
 that module explains; the defaults are the paper's values where it gives one and the
 self-consistent model (``edge_margin_to: corner``, ``arc_position: mechanism``) where it leaves a
-choice. The numerical settings (``panel_nodes``, ``ray_nodes``, ``newton_iterations``,
-``fk_tolerance_m``, ``smoothing_mm``) are the quadratures over the aperture and a panel's section,
-the Newton solve of eq (8) and the smooth |·| and max of
-:mod:`~optim.problems.fast_reflector.panel`.
+choice, as configs/fast_reflector.yaml; configs/fast_reflector_paper.yaml takes the two readings
+under which the paper's figures come out (``side``, ``through_supports``). The numerical settings
+(``panel_nodes``, ``ray_nodes``, ``newton_iterations``, ``fk_tolerance_m``, ``smoothing_mm``) are
+the quadratures over the aperture and a panel's section, the Newton solve of eq (8) and the smooth
+|·| and max of :mod:`~optim.problems.fast_reflector.panel`.
 """
 
 from __future__ import annotations

@@ -5,10 +5,12 @@ Reflector for a Large Spherical Radio Telescope", Chin. J. Astron. Astrophys. 3(
 Figs 5–7), §5.2 (eq 30–38, Figs 8–9), §6; docs/design.md §8 ("FAST active reflector") lists the
 same points. Each reading is a parameter of
 :class:`~optim.problems.fast_reflector.parameters.FASTReflectorParameters` with the options below.
-The parameters' default is the self-consistent model (``edge_margin_to: corner``, ``arc_position:
-mechanism``); configs/fast_reflector.yaml takes the two readings under which the paper's published
-figures come out (``side``, ``through_supports``). What each reading gives is pinned by
-tests/test_fast_reflector.py and tabulated in the README.
+The parameters' default, and configs/fast_reflector.yaml, is the self-consistent model
+(``edge_margin_to: corner``, ``arc_position: mechanism``): every panel where its 3-PSS puts it, the
+supports where §2's count puts them. configs/fast_reflector_paper.yaml is the paper's reading: the
+two readings under which its published figures come out (``side``, ``through_supports``). What each
+gives is pinned by tests/test_fast_reflector.py (``test_default_config_is_self_consistent``,
+``test_paper_reading_reproduces_fig7_fig9``) and tabulated in the README.
 
 The paper's published figures (:data:`PAPER_SIDE_LENGTH_M`, :data:`PAPER_RMS_1D_MM`,
 :data:`PAPER_LIMIT_2D_M`): the 1D RMS fitting error is 3.75 mm at the side length sl = 7.5 m (Fig 7,
@@ -39,12 +41,16 @@ Readings
   take every orientation against their meridians.
 - **Edge margin** (``edge_margin_to``, :data:`HEXAGON_READINGS`): eq (29) prints r = sl − M, M
   measured from a platform vertex to the hexagon's corner (``corner``, default, as docs/design.md
-  §8 reads it); §5.1.5 calls M "the distance from the movable platform edge to the reflector unit
-  edge", which read as the hexagon's *side* (the triangle's vertices towards the sides'
-  midpoints, the apothem √3 sl/2) gives r = (√3/2) sl − M (``side``). The hexagon is turned to
+  §8 reads it). §2's count requires it: each union driven plate carries one link of each of three
+  panels, so that there are as many actuators as panels, and only a corner is shared by three
+  hexagons (a side's midpoint by two), so the supports point at alternate corners. §5.1.5 calls
+  M "the distance from the movable platform edge to the reflector unit edge", which read as the
+  hexagon's *side* (the triangle's vertices towards the sides' midpoints, the apothem √3 sl/2)
+  gives r = (√3/2) sl − M (``side``). The hexagon is turned to
   match the triangle's symmetric vertex: flats across the meridian for ``corner`` (the section
   spans ±√3 sl/2 of the panel), corners on it for ``side`` (±sl). The fitting error depends on the
-  mechanism's size r alone, so the side reading at sl is the corner reading at (√3/2) sl.
+  mechanism's size r alone, so the side reading at sl is the corner reading at (√3/2) sl. ``side``
+  is the paper's reading (configs/fast_reflector_paper.yaml): it brings the 1D RMS to Fig 7.
 - **Panel arc of the 2D error** (``arc_position``): where the 3-PSS puts the panel (``mechanism``,
   default; eq 30–33 as printed), or an arc of radius K through the paraboloid points C_1, C_2 of
   the rays a platform radius r either side of the centre (``through_supports``): the paper's
@@ -53,7 +59,8 @@ Readings
   mechanism's supports lies at ±r in the section (they are at ∓√3r/2, or at −r and r/2), so this
   is a constructed arc, not a pose of the mechanism; it closes its region at C_1, C_2 and so takes
   ``error_span: supports`` only; with actuator errors it moves with the errors of its two
-  supports alone.
+  supports alone. It is the paper's reading (configs/fast_reflector_paper.yaml): it puts the 2D
+  above the 1D as Fig 9 does.
 - **Span of the 2D error** (``error_span``): the mean of |Δe| over the section between the
   supports' paraboloid points C_1 and C_2 (eq 36, ``supports``, default) or over the panel's whole
   meridian section (``panel``).
@@ -95,7 +102,8 @@ Why two readings, and why they do not agree with each other
   price: the 2D then places the panel by a constructed arc through C(±r) while the 1D places it
   by the mechanism's three supports (the section through the centre meets the triangle at ∓√3r/2
   and its centre), and eq (30) says both use the same pose. No single placement gives both of
-  the paper's results; the config states the choice.
+  the paper's results. The default (configs/fast_reflector.yaml) keeps the mechanism's pose and
+  §2's supports; configs/fast_reflector_paper.yaml takes both readings that give the figures.
 - With a vertex on the meridian and the mechanism's own pose, the section's region *is* closed at
   its supports (at −r and r/2), but its mean is 3/4 of the centre's error (3κr²/16 against
   κr²/4).
