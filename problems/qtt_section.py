@@ -97,7 +97,12 @@ Geometry = Annotated[Union[ModifiedGeometry, TraditionalGeometry], Field(discrim
 
 
 class Material(StrictModel):
-    """Leg material; the paper gives none — structural steel by default."""
+    """Leg material: E of eq (11), ρ of eq (20), [σ] of §5.2.1's stress constraint; the paper gives no values.
+
+    Structural steel by default (docs/design.md §8), a documented choice, not fitted to Figs 9–10: the
+    stiffness index is proportional to E (eq 11, 14–16) and the mass to ρ, so another material scales
+    them uniformly (``material.youngs_modulus_GPa``, ``density_kg_m3``, ``allowable_stress_MPa``).
+    """
 
     youngs_modulus_GPa: Float = Field(default=210.0, gt=0, le=1e4)
     density_kg_m3: Float = Field(default=7850.0, gt=0, le=1e5)
