@@ -17,6 +17,12 @@ mode, :func:`summarise` gives the ranges and regions of one design in one mode, 
 writes ``tensions.csv``, ``tensions_fig5.png`` (:func:`fig5_figure`, the paper's Fig 5 in any mode),
 ``cap_map.png`` (:func:`cap_map_figure`, the tension margin over the cap per mode) and ``summary.json``.
 Nothing here evaluates the model: the tensions come from ``FASTCableProblem.tensions_along``.
+
+``feasible`` is the configured distribution's answer (the closed form; for m > 6 it can miss poses that
+another distribution holds). Beside it, for every m, ``any_distribution_feasible`` and ``lp_margin_kN``
+(the last two columns of tensions.csv, so that readers of the earlier columns are unaffected) say whether
+*any* distribution within [t_min, t_max] holds the pose and the largest margin one can have (the LP of
+:mod:`.feasibility`, computed by ``FASTCableProblem.analyze``); for m = 6 they repeat the unique solution's.
 """
 
 from __future__ import annotations
@@ -129,16 +135,27 @@ def summarise(result, limits_kN: tuple[float, float]) -> dict[str, object]:
         "max_at": {"cable": int(high[1]) + 1, "Za_deg": float(za[high[0]]), "Az_deg": float(az[high[0]])},
         "largest_feasible_cap_Za_deg": largest_feasible_cap(za, feasible),
         "failures": regions,
+        **_any_distribution_summary(result),
     }
+
+
+def _any_distribution_summary(result) -> dict[str, object]:
+    """Poses some distribution holds and the least largest margin over them (where the LP was solved)."""
+    if "any_distribution_feasible" not in result:
+        return {}
+    margin = result["lp_margin_kN"]
+    return {"any_distribution_feasible_poses": int(np.sum(result["any_distribution_feasible"])),
+            "least_lp_margin_kN": float(np.min(margin)) if np.all(np.isfinite(margin)) else None}
 
 
 def write_analysis(out_dir: Path, design: Mapping[str, float], results, mode: str,
                    limits_kN: tuple[float, float], upper: int) -> dict[str, str]:
     """tensions.csv along the trajectory, a Fig 5-like figure, a cap map and summary.json; {path: description}.
 
-    ``results`` maps each orientation mode to one design's ``tensions_along`` result, ``mode`` (the
-    configured one) first; ``tensions.csv`` and the Fig 5 figure are of ``mode``. ``upper`` is the size of
-    the upper cable group (the middle panel of Fig 5).
+    ``results`` maps each orientation mode to one design's ``tensions_along`` result with the LP's
+    ``lp_margin_kN`` and ``any_distribution_feasible`` added, ``mode`` (the configured one) first;
+    ``tensions.csv`` and the Fig 5 figure are of ``mode``. ``upper`` is the size of the upper cable group
+    (the middle panel of Fig 5).
     """
     import pandas as pd
 
@@ -152,7 +169,8 @@ def write_analysis(out_dir: Path, design: Mapping[str, float], results, mode: st
         s = summarise(result, limits_kN)
         feasible = np.all((result["tensions_kN"] >= limits_kN[0])
                           & (result["tensions_kN"] <= limits_kN[1]), axis=1)
-        s["description"] = describe_failures(m, feasible, s["failures"])
+        s["description"] = (describe_failures(m, feasible, s["failures"]) + "; some distribution holds "
+                            f"{s['any_distribution_feasible_poses']} of {s['poses']} poses")
         if m == "optimised":
             tilt = np.degrees(np.arcsin(np.minimum(np.linalg.norm(result["axes"], axis=1), 1.0)))
             s["largest_tilt_deg"] = float(tilt.max())
@@ -172,6 +190,7 @@ def write_analysis(out_dir: Path, design: Mapping[str, float], results, mode: st
         "feasible": np.all((T >= t_min) & (T <= t_max), axis=1),
         "tilt_deg": tilt, "tilt_azimuth_deg": np.mod(np.degrees(np.arctan2(axes[:, 1], axes[:, 0])), 360.0),
         **{f"L{i + 1}_m": result["lengths_m"][:, i] for i in range(T.shape[1])},
+        "any_distribution_feasible": result["any_distribution_feasible"], "lp_margin_kN": result["lp_margin_kN"],
     })
     csv, fig5, cap, summary_path = (out_dir / "tensions.csv", out_dir / "tensions_fig5.png",
                                     out_dir / "cap_map.png", out_dir / "summary.json")
@@ -181,9 +200,10 @@ def write_analysis(out_dir: Path, design: Mapping[str, float], results, mode: st
     atomic_write_json(summary_path, summary)
     here = summary["modes"][mode]
     return {
-        str(csv): (f"Za_deg, Az_deg, T1_kN … T{T.shape[1]}_kN, min_tension_kN, feasible … in the '{mode}' "
-                   f"mode ({len(frame)} poses; tensions {here['min_tension_kN']:.1f} … "
-                   f"{here['max_tension_kN']:.1f} kN)"),
+        str(csv): (f"Za_deg, Az_deg, T1_kN … T{T.shape[1]}_kN, min_tension_kN, feasible … any_distribution_feasible, "
+                   f"lp_margin_kN in the '{mode}' mode ({len(frame)} poses; tensions {here['min_tension_kN']:.1f} … "
+                   f"{here['max_tension_kN']:.1f} kN); closed form holds {here['feasible_poses']} of {len(frame)} "
+                   f"poses; some distribution holds {here['any_distribution_feasible_poses']} of {len(frame)}"),
         str(fig5): "cable lengths and tensions against Az at Za = 20°, 40°, 60° (compare the paper's Fig 5)",
         str(cap): f"tension margin over the cap in each mode ({', '.join(modes)}); red = failing",
         str(summary_path): "ranges and failing regions per orientation mode: " + " | ".join(descriptions.values()),

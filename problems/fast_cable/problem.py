@@ -42,6 +42,7 @@ from optim.problem import Constraint, ModelProblem, Objective
 from optim.schema import Float, Int, Range, StrictModel
 
 from .analysis import summarise, write_analysis
+from .feasibility import max_margin_distribution
 from .geometry import (
     FAST_APERTURE_RADIUS_M,
     FAST_REFLECTOR_RADIUS_M,
@@ -384,11 +385,17 @@ class FASTCableProblem(ModelProblem):
         return summarise(result, self.parameters.tension_limits_kN)
 
     def analyze(self, design: Mapping[str, float], out_dir) -> dict[str, str]:
-        """tensions.csv along the trajectory, a Fig 5-like figure, a cap map and summary.json (:mod:`.analysis`)."""
+        """tensions.csv along the trajectory, a Fig 5-like figure, a cap map and summary.json (:mod:`.analysis`).
+
+        Each mode's poses are also tested for any distribution within the limits (:mod:`.feasibility`).
+        """
         par = self.parameters
         out_dir = Path(out_dir)
         mode = par.orientation
         modes = list(dict.fromkeys([mode, *par.analysis.modes]))
         results = {m: self.tensions_along(design, m) for m in modes}
+        for result in results.values():  # beside the closed form: whether any distribution holds each pose
+            lp = max_margin_distribution(result["S"], result["w"], *self.tension_limits_N)
+            result.update(lp_margin_kN=lp.margin * KN, any_distribution_feasible=lp.feasible)
         upper, _ = group_sizes(par.n_cables)
         return write_analysis(out_dir, design, results, mode, par.tension_limits_kN, upper)
