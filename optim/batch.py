@@ -8,6 +8,7 @@ aggregate in numpy. No Python loop over designs or poses.
 
 from __future__ import annotations
 
+import ctypes
 import hashlib
 import os
 import shutil
@@ -37,23 +38,52 @@ def jit_cache_dir() -> Path:
     return Path(os.environ.get("OPTIM_CACHE") or Path.home() / ".cache" / "optim") / "jit"
 
 
-def compiled(function: ca.Function) -> ca.Function:
-    """``function`` compiled to C and loaded back (``ca.external``), or ``function`` itself.
+#: appended to every generated model: one call evaluates n columns in C, so that no Python runs per column
+#: and ctypes can release the GIL while it runs (threads then share the columns, :class:`BatchFunction`).
+#: Inputs and outputs are dense column blocks; a step of 0 shares one block with every column.
+COLUMN_LOOP_C = r"""
+#include <stdlib.h>
+CASADI_SYMBOL_EXPORT int {name}_columns(long long n, const casadi_real** in, const long long* in_step,
+                                        casadi_real** out, const long long* out_step) {{
+  casadi_int sz_arg, sz_res, sz_iw, sz_w, i, j, n_in = {name}_n_in(), n_out = {name}_n_out();
+  const casadi_real** arg; casadi_real** res; casadi_int* iw; casadi_real* w; int flag = 0;
+  if ({name}_work(&sz_arg, &sz_res, &sz_iw, &sz_w)) return 1;
+  arg = (const casadi_real**) malloc(sizeof(*arg) * (sz_arg > n_in ? sz_arg : n_in));
+  res = (casadi_real**) malloc(sizeof(*res) * (sz_res > n_out ? sz_res : n_out));
+  iw = (casadi_int*) malloc(sizeof(*iw) * (sz_iw > 0 ? sz_iw : 1));
+  w = (casadi_real*) malloc(sizeof(*w) * (sz_w > 0 ? sz_w : 1));
+  if (!arg || !res || !iw || !w) flag = 2;
+  for (i = 0; i < n && !flag; ++i) {{
+    for (j = 0; j < n_in; ++j) arg[j] = in[j] + i * in_step[j];
+    for (j = 0; j < n_out; ++j) res[j] = out[j] + i * out_step[j];
+    flag = {name}(arg, res, iw, w, 0);
+  }}
+  free(arg); free(res); free(iw); free(w);
+  return flag;
+}}
+"""
+#: part of the cache key: a library built before the column loop existed is not taken for one with it
+BUILD_VERSION = "columns-1"
+
+
+def compiled_library(function: ca.Function) -> tuple[str, Path] | None:
+    """``function`` compiled to C (with :data:`COLUMN_LOOP_C`) as a cached shared library: (symbol name, path).
 
     The SX virtual machine evaluates a QTT design-pose in about 8 µs; the same graph as C takes
     about 3 µs (benchmarks: ``optim bench``). The shared library is cached by a hash of the
     function's serialisation, so generations, runs and sweep cases reuse it; it is built with
-    ``-ffp-contract=off`` so that it computes the very operations the virtual machine does, and
-    loaded only while it hashes to the digest recorded beside it (:func:`_cached_intact`).
-    ``OPTIM_JIT=0`` (or no C compiler) falls back to the virtual machine.
+    ``-ffp-contract=off`` so that it computes the very operations the virtual machine does (the two
+    agree to the bit), and loaded only while it hashes to the digest recorded beside it
+    (:func:`_cached_intact`). None when ``OPTIM_JIT=0``, no C compiler is found or the build fails:
+    then the virtual machine evaluates, with the same numbers, slower.
     """
     if os.environ.get("OPTIM_JIT", "1") == "0":
-        return function
+        return None
     compiler = shutil.which(os.environ.get("CC", "cc")) or shutil.which("gcc")
     if compiler is None:
-        return function
+        return None
     try:
-        key = hashlib.sha256(function.serialize().encode()).hexdigest()[:20]
+        key = hashlib.sha256((BUILD_VERSION + function.serialize()).encode()).hexdigest()[:20]
         name = f"{function.name()}_{key}"
         library = jit_cache_dir() / f"{name}.so"
         if not _cached_intact(library):
@@ -64,6 +94,8 @@ def compiled(function: ca.Function) -> ca.Function:
                                       function.name_in(), function.name_out())
                 renamed.generate(source.name, {"with_header": False})
                 shutil.move(source.name, source)
+                with source.open("a", encoding="utf-8") as handle:
+                    handle.write(COLUMN_LOOP_C.format(name=name))
                 target = Path(work) / f"{name}.so"
                 subprocess.run([compiler, "-O2", "-ffp-contract=off", "-fPIC", "-shared", str(source), "-o",
                                 str(target), "-lm"], check=True, capture_output=True, timeout=300)
@@ -71,9 +103,9 @@ def compiled(function: ca.Function) -> ca.Function:
                 with atomic_path(library) as tmp:  # concurrent sweep cases never load a half-written file
                     tmp.write_bytes(built)
                 atomic_write_text(_digest_path(library), hashlib.sha256(built).hexdigest() + "\n")
-        return ca.external(name, str(library))
+        return name, library
     except (OSError, RuntimeError, subprocess.SubprocessError):
-        return function
+        return None
 
 
 def _digest_path(library: Path) -> Path:
@@ -113,21 +145,41 @@ class BatchFunction:
         A ``casadi.Function`` of one design at one operating point; every input is a column
         vector or matrix of fixed shape.
     n_threads
-        Kept for the map's parallelisation; CasADi's thread map gives no speed-up here (measured,
-        BENCHMARKS.md), so the map is serial and the speed comes from compiled C and zero-copy
-        buffers.
+        Threads sharing the columns of one call (default: the cores this process may use, or
+        ``OPTIM_THREADS``). Only the compiled column loop runs in threads.
     jit
-        Compile the function to C (:func:`compiled`).
+        Compile the function to C (:func:`compiled_library`).
 
-    The mapped function is evaluated through CasADi's ``Function.buffer()``: numpy arrays are
-    handed over as memory views, no ``DM`` is built (building and converting DMs cost more than
-    the model itself). An input given 1-D is shared by every column (CasADi ``reduce_in``).
+    Compiled, the columns are evaluated by the library's own C loop (:data:`COLUMN_LOOP_C`) called
+    through ctypes, which releases the GIL: the columns are split into ``n_threads`` contiguous
+    blocks, one per thread. Every column runs the very same compiled code whichever thread takes
+    it, so the numbers do not depend on the thread count. (CasADi's ``map(…, "thread")`` and its
+    buffers hold the GIL or start threads per call, and gave no speed-up, BENCHMARKS.md.)
+    Uncompiled, the mapped function is evaluated through CasADi's ``Function.buffer()``: numpy
+    arrays are handed over as memory views, no ``DM`` is built. An input given 1-D is shared by
+    every column (CasADi ``reduce_in``).
     """
 
     def __init__(self, function: ca.Function, n_threads: int | None = None, jit: bool = True) -> None:
-        self.function = compiled(function) if jit else function
-        self.n_threads = n_threads or default_threads()
+        self._given = (function, n_threads, jit)
+        built = compiled_library(function) if jit else None
+        self.function = function
+        self._columns = None
+        if built is not None:
+            try:
+                self.function = ca.external(built[0], str(built[1]))
+                self._columns = _column_loop(built[1], built[0], function)
+            except (RuntimeError, OSError, AttributeError):
+                self.function, self._columns = function, None
+        self.n_threads = n_threads or int(os.environ.get("OPTIM_THREADS") or 0) or default_threads()
         self._maps: dict[tuple[int, tuple[int, ...]], ca.Function] = {}
+
+    def __getstate__(self):
+        # the ctypes loop is a pointer into this process's copy of the library: pickle what built it
+        return {"given": self._given}
+
+    def __setstate__(self, state) -> None:
+        self.__init__(*state["given"])
 
     def _mapped(self, k: int, shared: tuple[int, ...]) -> ca.Function:
         key = (k, shared)
@@ -158,6 +210,9 @@ class BatchFunction:
             args.append(column)
         out = [np.empty((k, self.function.size2_out(i), self.function.size1_out(i)))
                for i in range(self.function.n_out())]
+        if self._columns is not None:
+            self._run_columns(k, args, shared, out)
+            return [result.transpose(0, 2, 1) for result in out]
         # Columns are independent, so they are evaluated in chunks of at most MAP_CHUNK: building a
         # map costs time and memory in proportion to its size (its output sparsity), 11 s for the
         # 1.45 M columns of 10 000 cable layouts × 145 poses, against 0.1 s for the chunks.
@@ -177,6 +232,32 @@ class BatchFunction:
             evaluate()
         return [result.transpose(0, 2, 1) for result in out]
 
+    #: fewer columns than this per thread are not worth a thread's start (about 20 µs)
+    MIN_COLUMNS_PER_THREAD = 64
+
+    def _run_columns(self, k: int, args, shared, out) -> None:
+        """Evaluate all ``k`` columns with the compiled C loop, in up to ``n_threads`` threads."""
+        n_in, n_out = len(args), len(out)
+        in_step = (ctypes.c_longlong * n_in)(*(0 if i in shared else arg.shape[1] for i, arg in enumerate(args)))
+        out_step = (ctypes.c_longlong * n_out)(*(result[0].size for result in out))
+        threads = max(1, min(self.n_threads, k // self.MIN_COLUMNS_PER_THREAD))
+        bounds = np.linspace(0, k, threads + 1).astype(int)
+
+        def block(start: int, stop: int) -> int:
+            inputs = (ctypes.c_void_p * n_in)(*(arg.ctypes.data if i in shared else arg[start:].ctypes.data
+                                                for i, arg in enumerate(args)))
+            outputs = (ctypes.c_void_p * n_out)(*(result[start:].ctypes.data for result in out))
+            return self._columns(stop - start, inputs, in_step, outputs, out_step)
+
+        if threads == 1:
+            flags = [block(0, k)]
+        else:  # the caller's thread takes the first block, the pool the others
+            pool = _thread_pool(threads - 1)
+            futures = [pool.submit(block, a, b) for a, b in zip(bounds[1:-1], bounds[2:], strict=True)]
+            flags = [block(bounds[0], bounds[1]), *(future.result() for future in futures)]
+        if any(flags):
+            raise RuntimeError(f"{self.function.name()}: the compiled model failed (flag {max(flags)})")
+
     def _call_dm(self, mapped: ca.Function, args, shared, k: int) -> list[NDArray[np.float64]]:
         """The plain call, for functions with sparse outputs."""
         results = mapped(*[ca.DM(a if i in shared else a.T) for i, a in enumerate(args)])
@@ -187,6 +268,34 @@ class BatchFunction:
             rows, cols = self.function.size1_out(index), self.function.size2_out(index)
             out.append(np.asarray(value).reshape(rows, k, cols).transpose(1, 0, 2))
         return out
+
+
+_POOL: dict[str, object] = {}
+
+
+def _thread_pool(size: int):
+    """One pool of ``size`` threads per process, kept between calls: starting threads for each call of a
+    population's evaluation cost about 1 ms, a tenth of the evaluation itself."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    pool = _POOL.get("pool")
+    if pool is None or _POOL.get("size") != size or _POOL.get("pid") != os.getpid():
+        pool = ThreadPoolExecutor(size, thread_name_prefix="optim-columns")
+        _POOL.update(pool=pool, size=size, pid=os.getpid())
+    return pool
+
+
+def _column_loop(library: Path, name: str, function: ca.Function):
+    """The library's ``<name>_columns`` through ctypes, or None where an input or output is not dense
+    (the loop steps over dense column blocks; CasADi's map handles the rest)."""
+    dense = all(function.sparsity_in(i).is_dense() for i in range(function.n_in())) and all(
+        function.sparsity_out(i).is_dense() for i in range(function.n_out()))
+    if not dense:
+        return None
+    loop = getattr(ctypes.CDLL(str(library)), f"{name}_columns")
+    loop.restype = ctypes.c_int
+    loop.argtypes = [ctypes.c_longlong, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
+    return loop
 
 
 def expand_pairs(

@@ -246,10 +246,20 @@ def check_scheduler(address: str) -> None:
 _started = None  # in a pool worker: the queue on which it says which case it starts
 
 
-def _worker_start(started) -> None:
-    """Pool worker initializer: ignore SIGINT (the parent decides; it terminates workers), note the queue."""
+def threads_per_worker(workers: int) -> int:
+    """Threads each of ``workers`` processes gives its model evaluation (:class:`optim.batch.BatchFunction`):
+    the cores shared out, so that workers × threads does not oversubscribe them."""
+    from optim.batch import default_threads
+
+    return max(1, default_threads() // max(1, workers))
+
+
+def _worker_start(started, threads: int) -> None:
+    """Pool worker initializer: ignore SIGINT (the parent decides; it terminates workers), note the queue, and
+    take this worker's share of the cores (unless ``OPTIM_THREADS`` says otherwise)."""
     global _started
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    os.environ.setdefault("OPTIM_THREADS", str(threads))
     _started = started
 
 
@@ -291,8 +301,9 @@ class _LocalRunner:
         queue, tries = list(pending), dict.fromkeys((job[0] for job in pending), 0)
         while queue:
             started = self.context.SimpleQueue()  # one per pool: a worker killed while writing to it spoils only it
-            self.pool = ProcessPoolExecutor(min(self.workers, len(queue)), mp_context=self.context,
-                                            initializer=_worker_start, initargs=(started,))
+            size = min(self.workers, len(queue))
+            self.pool = ProcessPoolExecutor(size, mp_context=self.context, initializer=_worker_start,
+                                            initargs=(started, threads_per_worker(size)))
             self.processes = {}
             with _sigint_ignored():  # the workers start (in submit) ignoring it: no traceback before their initializer
                 self.futures = {self.pool.submit(_pool_case, self.base, *job[1:]): job for job in queue}
@@ -361,7 +372,7 @@ class _DaskRunner:
             self.cluster = LocalCluster(n_workers=workers or 2, threads_per_worker=1, processes=True,
                                         dashboard_address=None)
             self.client = Client(self.cluster)
-            self.client.register_plugin(_quiet_on_sigint(), name="optim-ignore-sigint")
+            self.client.register_plugin(_quiet_on_sigint(threads_per_worker(workers or 2)), name="optim-ignore-sigint")
         else:
             try:
                 self.client = Client(scheduler, timeout=CONNECT_TIMEOUT)
@@ -406,14 +417,15 @@ def _quiet_shutdown() -> None:
     logging.getLogger("distributed.worker.state_machine").setLevel(logging.ERROR)  # "… ended with CancelledError"
 
 
-def _quiet_on_sigint():
+def _quiet_on_sigint(threads: int):
     """A Dask worker plugin: the LocalCluster's workers, in the sweep's process group, ignore a terminal's Ctrl-C
-    (as pool workers do), also when the nanny restarts one."""
+    (as pool workers do), also when the nanny restarts one, and take their share of the cores."""
     from dask.distributed import WorkerPlugin
 
     class IgnoreSigint(WorkerPlugin):
         def setup(self, worker) -> None:  # noqa: ARG002 - the plugin's signature
             signal.signal(signal.SIGINT, signal.SIG_IGN)
+            os.environ.setdefault("OPTIM_THREADS", str(threads))
 
     return IgnoreSigint()
 
