@@ -2,8 +2,9 @@
 
 The model-once rule (docs/design.md §3): a model is written once, for one design at one operating
 point, as a ``casadi.Function``. The NLP solvers use that graph symbolically; the population-based
-solvers evaluate it here, mapped over all columns at once (``Function.map(K, "thread", n)``), and
-aggregate in numpy. No Python loop over designs or poses.
+solvers evaluate it here over all (design, point) columns at once — compiled to C, in a C loop over
+the columns shared out to the cores (:class:`BatchFunction`) — and aggregate in numpy. No Python loop
+over designs or poses.
 """
 
 from __future__ import annotations

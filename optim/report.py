@@ -114,7 +114,8 @@ def front_figure(front: RunFront, chosen: int | None, outside: Mapping[str, floa
                                         marker={"size": 18, "symbol": "star-open", "color": "#d62728"}))
         figure.update_layout(xaxis_title=labels[0], yaxis_title=labels[1])
     else:
-        dimensions = [{"label": label, "values": front.table[n].to_numpy(float)}
+        # long names side by side: the sense on a second line keeps the matrix's labels apart
+        dimensions = [{"label": label.replace(" (", "<br>("), "values": front.table[n].to_numpy(float)}
                       for n, label in zip(front.objectives, labels, strict=True)]
         figure.add_trace(go.Splom(dimensions=dimensions, name="front", customdata=data, hovertemplate=template,
                                   marker={"size": 6, "color": colour}, diagonal_visible=False))
@@ -123,7 +124,8 @@ def front_figure(front: RunFront, chosen: int | None, outside: Mapping[str, floa
                                       name=f"chosen (row {chosen})", customdata=data[[chosen]], hovertemplate=template,
                                       marker={"size": 14, "symbol": "star", "color": "#d62728"},
                                       diagonal_visible=False))
-    figure.update_layout(height=560, margin={"t": 30}, legend={"orientation": "h", "y": 1.08})
+    figure.update_layout(height=560 if len(front.objectives) == 2 else 220 * len(front.objectives), margin={"t": 30},
+                         legend={"orientation": "h", "y": 1.08}, font={"size": 11})
     return figure
 
 

@@ -112,3 +112,15 @@ def test_report_refuses_bad_targets(qtt_run, tmp_path, capsys):
     message = cli_error(capsys, ["report", str(qtt_run), "--design", str(tmp_path / "bad.yaml"), "--out",
                                  str(tmp_path / "r")])
     assert "--design" in message
+
+
+@needs_browser
+def test_three_objectives_give_a_scatter_matrix(tmp_path):
+    run = tmp_path / "run3"
+    assert main(["run", QTT_CONFIG, "--set", "problem.objectives=[max_leg_force_kN,max_condition_number,"
+                 "max_condition_number_frobenius]", "--set", "algorithm.pop_size=30", "--set",
+                 "algorithm.termination.n_gen=10", "--out", str(run), "--quiet"]) == 0
+    assert main(["report", str(run), "--out", str(tmp_path / "report3")]) == 0
+    page = tmp_path / "report3" / "report.html"
+    assert '"type":"splom"' in page.read_text(encoding="utf-8")
+    assert_rendered(page, tmp_path, plots=3)

@@ -1,0 +1,65 @@
+"""optim.batch: the compiled column loop gives the virtual machine's numbers to the bit, whatever the thread
+count, survives pickling (sweeps and checkpoints), and falls back to CasADi's map where it cannot run."""
+
+from __future__ import annotations
+
+import pickle
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from optim.batch import BatchFunction
+from optim.bench import random_designs
+from optim.problems.qtt import QTTDimensionalProblem
+
+
+@pytest.fixture(scope="module")
+def qtt_inputs():
+    problem = QTTDimensionalProblem()
+    X = random_designs(problem, 60, seed=4)
+    return problem, problem.pair_inputs(problem.named(X))
+
+
+def test_compiled_loop_equals_the_virtual_machine_for_any_thread_count(qtt_inputs):
+    problem, inputs = qtt_inputs
+    virtual = BatchFunction(problem.point_function, jit=False)(*inputs)
+    for threads in (1, 2, 3, 7):
+        compiled = BatchFunction(problem.point_function, n_threads=threads)
+        assert compiled._columns is not None, "the compiled column loop was not built"
+        for expected, got in zip(virtual, compiled(*inputs), strict=True):
+            np.testing.assert_array_equal(got, expected)  # -ffp-contract=off: the very same operations
+
+
+def test_a_small_batch_and_a_shared_input(qtt_inputs):
+    problem, inputs = qtt_inputs
+    batch = BatchFunction(problem.point_function, n_threads=2)
+    few = [inputs[0][:3], inputs[1][:3], inputs[2]]  # fewer columns than one thread's share
+    virtual = BatchFunction(problem.point_function, jit=False)(*few)
+    for expected, got in zip(virtual, batch(*few), strict=True):
+        np.testing.assert_array_equal(got, expected)
+
+
+def test_pickled_batch_function_rebuilds_its_loop(qtt_inputs):
+    problem, inputs = qtt_inputs
+    batch = problem.batch_function
+    again = pickle.loads(pickle.dumps(batch))
+    assert again._columns is not None
+    for expected, got in zip(batch(*inputs), again(*inputs), strict=True):
+        np.testing.assert_array_equal(got, expected)
+
+
+def test_threads_from_the_environment(monkeypatch):
+    monkeypatch.setenv("OPTIM_THREADS", "1")
+    x = ca.SX.sym("x", 2)
+    assert BatchFunction(ca.Function("f", [x], [x * 2.0])).n_threads == 1
+
+
+def test_sparse_output_falls_back_to_casadi_map():
+    x = ca.SX.sym("x", 3)
+    function = ca.Function("diagonal", [x], [ca.diag(x)])  # a 3×3 output with 6 structural zeros
+    batch = BatchFunction(function)
+    assert batch._columns is None
+    values = np.arange(12.0).reshape(4, 3)
+    out = batch(values)[0]
+    np.testing.assert_array_equal(out, np.stack([np.diag(v) for v in values]))
