@@ -32,3 +32,14 @@ def killed(tmp_path, killed_once) -> Path:
     out = tmp_path / "run"
     shutil.copytree(killed_once, out)
     return out
+
+
+@pytest.fixture(scope="session")
+def qtt_run(tmp_path_factory) -> Path:
+    """A short completed QTT run (30 × 15), for the commands that read a run: pick, report."""
+    from optim.cli import main
+
+    run = tmp_path_factory.mktemp("qtt_run") / "run"
+    assert main(["run", QTT_CONFIG, "--set", "algorithm.pop_size=30", "--set", "algorithm.termination.n_gen=15",
+                 "--out", str(run), "--quiet"]) == 0
+    return run

@@ -106,14 +106,6 @@ def test_ties_and_empty_selections_are_refused():
 # from a run: pick → evaluate / analyze / design_from, as a user types it
 
 
-@pytest.fixture(scope="module")
-def qtt_run(tmp_path_factory) -> Path:
-    run = tmp_path_factory.mktemp("pick") / "run"
-    assert main(["run", QTT_CONFIG, "--set", "algorithm.pop_size=30", "--set", "algorithm.termination.n_gen=15",
-                 "--out", str(run), "--quiet"]) == 0
-    return run
-
-
 def test_picked_design_evaluates_to_its_row(qtt_run, tmp_path, capsys):
     design = tmp_path / "design.yaml"
     assert main(["pick", str(qtt_run), "--knee", "--out", str(design)]) == 0

@@ -59,14 +59,6 @@ def assert_rendered(page: Path, tmp_path: Path, plots: int) -> np.ndarray:
     return pixels
 
 
-@pytest.fixture(scope="module")
-def qtt_run(tmp_path_factory) -> Path:
-    run = tmp_path_factory.mktemp("report") / "run"
-    assert main(["run", QTT_CONFIG, "--set", "algorithm.pop_size=30", "--set", "algorithm.termination.n_gen=15",
-                 "--out", str(run), "--quiet"]) == 0
-    return run
-
-
 def test_run_report_is_self_contained(qtt_run, tmp_path):
     design = tmp_path / "design.yaml"
     assert main(["pick", str(qtt_run), "--knee", "--out", str(design)]) == 0
