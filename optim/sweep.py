@@ -415,6 +415,9 @@ def _quiet_shutdown() -> None:
     import logging
 
     logging.getLogger("distributed.worker.state_machine").setLevel(logging.ERROR)  # "… ended with CancelledError"
+    # a heartbeat sent while the scheduler closes fails with a logged traceback ("Failed to communicate with
+    # scheduler during heartbeat"); seen under load in CI: the cluster is going away on purpose
+    logging.getLogger("distributed.worker").setLevel(logging.CRITICAL)
 
 
 def _quiet_on_sigint(threads: int):
