@@ -89,6 +89,9 @@ def standing_against_front(
         )
         return (f"{prefix}dominated by {int(dominating.sum())} of {len(P)} front designs; the best of them "
                 f"(row {best}) improves every objective by at least {margins[best] * 100:.1f} %: {parts}")
+    same = np.flatnonzero(np.all(P == p, axis=1))
+    if len(same):  # e.g. a design picked from this front (optim pick): it is one of its points
+        return f"{prefix}on the front: its objectives are those of row {int(same[0])} of {len(P)}"
     shortfall = np.max(-improvement, axis=1)  # how much worse the front design is in its worst objective
     nearest = int(np.argmin(shortfall))
     return (f"{prefix}not dominated by any of {len(P)} front designs; the nearest (row {nearest}) is worse by "

@@ -156,3 +156,15 @@ def test_python_api_picks_as_the_cli(qtt_run, tmp_path):
     from_cli = yaml.safe_load((tmp_path / "cli.yaml").read_text())
     assert chosen["design"] == from_cli["design"] and chosen["picked"]["rule"] == from_cli["picked"]["rule"]
     assert "best max_leg_force_kN (min)" in chosen["picked"]["rule"]
+
+
+def test_a_picked_design_stands_on_its_front():
+    from optim.pareto import standing_against_front
+
+    front = np.array([[1.0, 3.0], [2.0, 2.0], [3.0, 1.0]])
+    names, senses = ["a_kN", "b"], ["min", "min"]
+    on_front = standing_against_front(front[1], front, names, senses)
+    assert on_front == "on the front: its objectives are those of row 1 of 3"
+    assert standing_against_front(np.array([2.5, 2.5]), front, names, senses).startswith("dominated by 1 of 3")
+    # (2, 2) against (1.5, 1.5): a third worse, relative to the design's values
+    assert "worse by 33.3 %" in standing_against_front(np.array([1.5, 1.5]), front, names, senses)
