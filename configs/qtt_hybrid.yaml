@@ -41,6 +41,8 @@ algorithm:
     max_iter: 200
     feasibility_margin: 1.0e-7
     options: {}
+    compile_derivatives: true # IPOPT's Hessian and Jacobian as cached C (shared with qtt_nlp.yaml's): the same front to
+                              # the bit, 16-18 s instead of 40-53 s; the first run compiles for about 25 s
 
 output:
   root: results

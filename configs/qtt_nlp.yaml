@@ -36,13 +36,19 @@ algorithm:
   name: nlp
   primary_objective: max_leg_force_kN   # minimised; the condition measure is held ≤ ε
   n_levels: 20                          # ε levels from the nadir to the ideal
-  multistart: 4                         # Latin-hypercube starts for each individual optimum
+  multistart: 4                         # Latin-hypercube starts for each individual optimum (with 0 to 3 the force
+                                        # optimum is missed: hypervolume 0.256 against 0.883)
   seed: 1
   tol: 1.0e-8
-  max_iter: 60                          # IPOPT iterations per subproblem: every solve that converges here needs ≤ 43;
-                                        # the Latin-hypercube starts that never converge are given up sooner (same front)
+  max_iter: 60                          # IPOPT iterations per subproblem: every solve that converges here needs ≤ 43
+  multistart_max_iter: 40               # ... and each Latin-hypercube start that converges ≤ 31; the 4th never does, for
+                                        # either objective (it heads for a singular platform: 15 876 kN and a condition
+                                        # measure of 550 after 400 iterations), so it is given up at 40 (same front)
   feasibility_margin: 1.0e-7
   options: {}                           # any IPOPT option, e.g. {hessian_approximation: limited-memory}
+  compile_derivatives: true             # IPOPT's Hessian of the Lagrangian and constraint Jacobian as C: the same front to
+                                        # the bit in 6.8 s instead of 16 s on two cores, once compiled (the first run, about
+                                        # 25 s more) and cached (~/.cache/optim/jit; OPTIM_JIT=0 evaluates in CasADi's VM)
 
 output:
   root: results

@@ -341,6 +341,11 @@ class IpoptSettings(StrictModel):
         default_factory=dict,
         description="further IPOPT options passed through, e.g. {hessian_approximation: limited-memory}",
     )
+    compile_derivatives: bool = Field(
+        default=False,
+        description="compile the Hessian of the Lagrangian and the constraint Jacobian to C, cached by the "
+                    "subproblem's graph (the same numbers to the bit, faster once built; OPTIM_JIT=0 turns it off)",
+    )
 
     @model_validator(mode="after")
     def _options_of_32_bits(self) -> IpoptSettings:
@@ -365,6 +370,10 @@ class NLPSettings(IpoptSettings):
     n_levels: Int = Field(default=20, ge=2, le=1000, description="ε levels per constrained objective")
     multistart: Int = Field(default=0, ge=0, le=1000,
                             description="extra Latin-hypercube starting points for each individual optimum")
+    multistart_max_iter: Int | None = Field(
+        default=None, ge=1, le=MAX_IPOPT_ITERATIONS,
+        description="IPOPT iterations for each Latin-hypercube start of an individual optimum (a start far from "
+                    "any optimum may never converge); null = max_iter")
     seed: Int = Field(default=1, ge=0, description="seed of the Latin-hypercube sample")
 
 

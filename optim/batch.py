@@ -14,7 +14,6 @@ import hashlib
 import os
 import shutil
 import subprocess
-import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
@@ -23,7 +22,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 
-from optim.atomic import atomic_path, atomic_write_text
+from optim.jit_cache import c_compiler, is_intact, jit_cache_dir, store
 
 
 def default_threads() -> int:
@@ -32,11 +31,6 @@ def default_threads() -> int:
         return max(1, len(os.sched_getaffinity(0)))
     except AttributeError:  # pragma: no cover - not on Linux
         return max(1, os.cpu_count() or 1)
-
-
-def jit_cache_dir() -> Path:
-    """Where compiled model functions are kept between runs (``OPTIM_CACHE`` or ~/.cache/optim)."""
-    return Path(os.environ.get("OPTIM_CACHE") or Path.home() / ".cache" / "optim") / "jit"
 
 
 #: appended to every generated model: one call evaluates n columns in C, so that no Python runs per column
@@ -75,20 +69,17 @@ def compiled_library(function: ca.Function) -> tuple[str, Path] | None:
     function's serialisation, so generations, runs and sweep cases reuse it; it is built with
     ``-ffp-contract=off`` so that it computes the very operations the virtual machine does (the two
     agree to the bit), and loaded only while it hashes to the digest recorded beside it
-    (:func:`_cached_intact`). None when ``OPTIM_JIT=0``, no C compiler is found or the build fails:
+    (:func:`optim.jit_cache.is_intact`). None when ``OPTIM_JIT=0``, no C compiler is found or the build fails:
     then the virtual machine evaluates, with the same numbers, slower.
     """
-    if os.environ.get("OPTIM_JIT", "1") == "0":
-        return None
-    compiler = shutil.which(os.environ.get("CC", "cc")) or shutil.which("gcc")
+    compiler = c_compiler()
     if compiler is None:
         return None
     try:
         key = hashlib.sha256((BUILD_VERSION + function.serialize()).encode()).hexdigest()[:20]
         name = f"{function.name()}_{key}"
         library = jit_cache_dir() / f"{name}.so"
-        if not _cached_intact(library):
-            library.parent.mkdir(parents=True, exist_ok=True)
+        if not is_intact(library):
             with tempfile.TemporaryDirectory() as work:
                 source = Path(work) / f"{name}.c"
                 renamed = ca.Function(name, function.sx_in(), function.call(function.sx_in()),
@@ -100,37 +91,10 @@ def compiled_library(function: ca.Function) -> tuple[str, Path] | None:
                 target = Path(work) / f"{name}.so"
                 subprocess.run([compiler, "-O2", "-ffp-contract=off", "-fPIC", "-shared", str(source), "-o",
                                 str(target), "-lm"], check=True, capture_output=True, timeout=300)
-                built = target.read_bytes()
-                with atomic_path(library) as tmp:  # concurrent sweep cases never load a half-written file
-                    tmp.write_bytes(built)
-                atomic_write_text(_digest_path(library), hashlib.sha256(built).hexdigest() + "\n")
+                store(library, target.read_bytes())
         return name, library
     except (OSError, RuntimeError, subprocess.SubprocessError):
         return None
-
-
-def _digest_path(library: Path) -> Path:
-    return library.with_name(library.name + ".sha256")
-
-
-def _cached_intact(library: Path) -> bool:
-    """Whether ``library`` is in the cache as it was built: its SHA-256 is the one recorded beside it.
-
-    Loading a damaged shared library (say, truncated by a full disk) kills the process with SIGBUS
-    and no message, and would on every later run; so a library is loaded only if it hashes to the
-    digest written after it was built. A missing digest means the library is being written by
-    another process or predates the digests: it is built again, silently. A mismatch is reported
-    in one line and the library rebuilt.
-    """
-    digest = _digest_path(library)
-    if not library.is_file() or not digest.is_file():
-        return False
-    recorded = digest.read_text(encoding="utf-8").strip()
-    if hashlib.sha256(library.read_bytes()).hexdigest() == recorded:
-        return True
-    print(f"note: {library}: the cached compiled model is damaged (its sha256 is not the one recorded beside it); "
-          "rebuilding it", file=sys.stderr, flush=True)
-    return False
 
 
 #: most columns evaluated by one mapped function (see :meth:`BatchFunction.__call__`)

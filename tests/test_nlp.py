@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
+import shutil
 from pathlib import Path
 
 import casadi as ca
@@ -139,6 +141,84 @@ def test_epsilon_constraint_front_lies_on_the_analytic_front():
     np.testing.assert_allclose(f2, (1 - np.sqrt(f1)) ** 2, atol=1e-6)
     np.testing.assert_allclose(result.X[:, 1], 0.0, atol=1e-6)
     assert f1.min() < 1e-6 and f1.max() > 1 - 1e-3  # from one individual optimum to the other
+
+
+needs_compiler = pytest.mark.skipif(shutil.which("cc") is None and shutil.which("gcc") is None,
+                                    reason="no C compiler")
+
+
+@needs_compiler
+def test_compiled_derivatives_give_the_same_front_to_the_bit_and_are_built_once(tmp_path, monkeypatch):
+    """compile_derivatives: IPOPT's Hessian and Jacobian as cached C compute what the virtual machine does."""
+    import optim.solvers.compiled_derivatives as compiled_derivatives
+
+    monkeypatch.setenv("OPTIM_CACHE", str(tmp_path))
+    monkeypatch.delenv("OPTIM_JIT", raising=False)
+    problem = TwoParabolas()
+    plain = solve_nlp(problem, NLPSettings(name="nlp", n_levels=6, multistart=2))
+    compiled = solve_nlp(problem, NLPSettings(name="nlp", n_levels=6, multistart=2, compile_derivatives=True))
+    assert np.array_equal(compiled.X, plain.X) and np.array_equal(compiled.F, plain.F)
+    assert [r["iterations"] for r in compiled.history] == [r["iterations"] for r in plain.history]
+    libraries = sorted(p.name.split("_")[1] for p in (tmp_path / "jit").glob("nlp_*.so"))
+    assert libraries == ["hess", "hess", "jac", "jac"]  # one Hessian and one Jacobian per objective minimised
+
+    def no_compiler(*args, **kwargs):
+        raise AssertionError("compiled again instead of taken from the cache")
+
+    monkeypatch.setattr(compiled_derivatives.subprocess, "Popen", no_compiler)
+    again = solve_nlp(problem, NLPSettings(name="nlp", n_levels=6, multistart=2, compile_derivatives=True))
+    assert np.array_equal(again.X, plain.X)
+    sub = EpsilonConstraintSubproblem(problem, 0, NLPSettings(name="nlp", compile_derivatives=True))
+    assert set(sub.compiled) == {"hess_lag", "jac_g"}
+
+
+@needs_compiler
+def test_a_damaged_compiled_derivative_is_rebuilt_not_loaded(tmp_path, monkeypatch, capsys):
+    """A cached library that no longer hashes to its recorded digest is compiled again (loading it could crash)."""
+    monkeypatch.setenv("OPTIM_CACHE", str(tmp_path))
+    monkeypatch.delenv("OPTIM_JIT", raising=False)
+    problem, settings = TwoParabolas(), NLPSettings(name="nlp", compile_derivatives=True)
+    EpsilonConstraintSubproblem(problem, 0, settings)
+    library = next((tmp_path / "jit").glob("nlp_hess_l_*.so"))
+    library.write_bytes(library.read_bytes()[:100])
+    sub = EpsilonConstraintSubproblem(problem, 0, settings)
+    assert "the cached compiled model is damaged" in capsys.readouterr().err
+    assert set(sub.compiled) == {"hess_lag", "jac_g"}
+    assert sub.solve(np.array([0.5, 0.5])).success
+    assert library.with_name(library.name + ".sha256").read_text().strip() == \
+        hashlib.sha256(library.read_bytes()).hexdigest()
+
+
+def test_derivatives_stay_in_the_virtual_machine_without_jit_and_the_hessian_when_approximated(tmp_path,
+                                                                                             monkeypatch):
+    """OPTIM_JIT=0 turns compile_derivatives off; IPOPT's limited-memory Hessian leaves only the Jacobian to compile."""
+    monkeypatch.setenv("OPTIM_CACHE", str(tmp_path))
+    monkeypatch.setenv("OPTIM_JIT", "0")
+    problem = TwoParabolas()
+    sub = EpsilonConstraintSubproblem(problem, 0, NLPSettings(name="nlp", compile_derivatives=True))
+    assert sub.compiled == {} and not (tmp_path / "jit").exists()
+    assert sub.solve(np.array([0.5, 0.5])).success
+    if shutil.which("cc") or shutil.which("gcc"):
+        monkeypatch.delenv("OPTIM_JIT")
+        approximated = NLPSettings(name="nlp", compile_derivatives=True,
+                                   options={"hessian_approximation": "limited-memory"})
+        sub = EpsilonConstraintSubproblem(problem, 0, approximated)
+        assert set(sub.compiled) == {"jac_g"}
+        assert sub.solve(np.array([0.5, 0.5])).success
+
+
+def test_multistart_max_iter_limits_only_the_latin_hypercube_starts():
+    """multistart_max_iter caps each Latin-hypercube start of an individual optimum, not the first start or a level."""
+    problem = TwoParabolas()
+    result = solve_nlp(problem, NLPSettings(name="nlp", n_levels=3, multistart=3, multistart_max_iter=1))
+    anchors = [r for r in result.history if r["phase"] == "anchor"]
+    assert len(anchors) == 2 * 4
+    for objective in ("f1", "f2"):
+        first, *latin = [r for r in anchors if r["primary"] == objective]
+        assert first["return_status"] == "Solve_Succeeded" and first["iterations"] > 1
+        assert all(r["return_status"] == "Maximum_Iterations_Exceeded" and r["iterations"] == 1 for r in latin)
+    levels = [r for r in result.history if r["phase"] == "level"]
+    assert levels and all(r["return_status"] == "Solve_Succeeded" for r in levels)
 
 
 def test_an_infeasible_level_is_reported_and_left_out(monkeypatch):

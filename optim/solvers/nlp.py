@@ -13,6 +13,12 @@ from its neighbour. Variables are scaled to [0, 1] between their bounds.
 
 IPOPT's ``return_status`` of every subproblem is recorded; a subproblem that fails, or whose
 solution is infeasible when re-evaluated by the numeric path, is reported and left out of the front.
+
+IPOPT's most called functions, the Hessian of the Lagrangian and the constraint Jacobian, are
+evaluated by CasADi's virtual machine unless ``compile_derivatives`` is set: then CasADi generates
+them as C once per subproblem structure, and the shared libraries are cached like the model's
+(:mod:`optim.solvers.compiled_derivatives`). They compute the very operations of the virtual
+machine, so the front is the same to the bit, in well under half the time (README, "Solvers").
 """
 
 from __future__ import annotations
@@ -33,13 +39,13 @@ from optim.indicators import bounded_hypervolume
 from optim.pareto import sense_signs
 from optim.problem import Problem
 from optim.solvers.base import Progress, ProgressCallback, Result, pareto_set
+from optim.solvers.compiled_derivatives import COMPILED_FUNCTIONS, compile_derivatives, derivatives_key
 
 #: IPOPT statuses after which the point is a (locally) optimal solution of its subproblem
 CONVERGED = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 #: CasADi's timing statistics that count as evaluating the model (the rest is IPOPT's own work)
 _EVALUATION_TIMERS = ("nlp_f", "nlp_g", "nlp_grad", "nlp_grad_f", "nlp_jac_g", "nlp_hess_l")
-
 
 @dataclass
 class SubproblemSolution:
@@ -61,7 +67,8 @@ class EpsilonConstraintSubproblem:
     rows, given per solve (``+inf`` leaves an objective free), so the solver is built once.
     """
 
-    def __init__(self, problem: Problem, primary: int, settings: IpoptSettings, verbose: bool = False) -> None:
+    def __init__(self, problem: Problem, primary: int, settings: IpoptSettings, verbose: bool = False,
+                 compile_now: bool | None = None) -> None:
         self.problem = problem
         self.primary = primary
         self.others = [k for k in range(problem.n_obj) if k != primary]
@@ -109,12 +116,49 @@ class EpsilonConstraintSubproblem:
             "print_time": verbose,
             **{f"ipopt.{key}": value for key, value in settings.options.items()},
         }
-        self.solver = ca.nlpsol(f"eps_{problem.objectives[primary].name}", "ipopt",
-                                {"x": decision, "f": objective, "g": g}, options)
+        self.name = f"eps_{problem.objectives[primary].name}"
+        self.nlp = {"x": decision, "f": objective, "g": g}
+        self.options = options
+        #: the nlpsol options that :func:`compile_derivatives` may replace by compiled functions
+        self.compilable = tuple(o for o in COMPILED_FUNCTIONS if not (
+            o == "hess_lag" and settings.options.get("hessian_approximation") == "limited-memory"))
+        #: compiled functions as nlpsol options ({} = the virtual machine), set by :func:`compile_derivatives`
+        self.compiled: dict[str, ca.Function] = {}
+        self._solvers: dict[int | None, ca.Function] = {}
         self._primary_value = ca.Function("primary", [z], [ca.mmax(primary_terms)])
+        if settings.compile_derivatives if compile_now is None else compile_now:
+            compile_derivatives([self])
 
-    def solve(self, x0: NDArray[np.float64], epsilon: NDArray[np.float64] | None = None) -> SubproblemSolution:
-        """Solve from design ``x0`` with ``s_j f_j ≤ epsilon[j]`` (minimisation form; None = free)."""
+    def ipopt(self, max_iter: int | None = None) -> ca.Function:
+        """The IPOPT solver of this subproblem, stopping after ``max_iter`` iterations (None: the settings').
+
+        One per iteration limit, built on first use; every one after the first evaluates the first's
+        derivative functions (the same numbers, no second derivative graph).
+        """
+        if max_iter not in self._solvers:
+            functions = self.compiled
+            if not functions and self._solvers:
+                first = next(iter(self._solvers.values()))
+                functions = {o: first.get_function(COMPILED_FUNCTIONS[o]) for o in self.compilable}
+            limit = {} if max_iter is None else {"ipopt.max_iter": max_iter}
+            self._solvers[max_iter] = ca.nlpsol(self.name, "ipopt", self.nlp, {**self.options, **limit, **functions})
+        return self._solvers[max_iter]
+
+    def graph_key(self) -> str:
+        """A hash of the NLP's graph, the CasADi version and the build of the compiled functions (the cache key)."""
+        return derivatives_key(ca.Function(self.name, [self.nlp["x"]], [self.nlp["f"], self.nlp["g"]]))
+
+    def use_compiled(self, functions: dict[str, ca.Function]) -> None:
+        """Evaluate ``functions`` (nlpsol options) instead of the virtual machine's derivative functions."""
+        self.compiled = dict(functions)
+        self._solvers.clear()
+
+    def solve(self, x0: NDArray[np.float64], epsilon: NDArray[np.float64] | None = None,
+              max_iter: int | None = None) -> SubproblemSolution:
+        """Solve from design ``x0`` with ``s_j f_j ≤ epsilon[j]`` (minimisation form; None = free).
+
+        ``max_iter`` overrides the settings' iteration limit for this solve.
+        """
         span = np.where(self.xu > self.xl, self.xu - self.xl, 1.0)
         z0 = np.clip((np.asarray(x0, float) - self.xl) / span, 0.0, 1.0)
         ubg = self.ubg.copy()
@@ -125,11 +169,12 @@ class EpsilonConstraintSubproblem:
             t0 = float(self._primary_value(z0))
             lbx[-1], ubx[-1] = -np.inf, np.inf
             start = np.append(z0, t0 if np.isfinite(t0) else 0.0)
+        solver = self.ipopt(max_iter)
         began = time.perf_counter()
-        solution = self.solver(x0=start, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=ubg)
+        solution = solver(x0=start, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=ubg)
         interrupts.check()  # CasADi swallows a KeyboardInterrupt and reports a failed solve: it is a stop
         seconds = time.perf_counter() - began
-        stats = self.solver.stats()
+        stats = solver.stats()
         z = np.clip(np.array(solution["x"]).ravel()[: self.problem.n_var], 0.0, 1.0)
         status = str(stats.get("return_status", "unknown"))
         evaluation = sum(float(stats.get(f"t_wall_{name}", 0.0)) for name in _EVALUATION_TIMERS)
@@ -142,7 +187,11 @@ class EpsilonConstraintSubproblem:
 
 
 class SubproblemCache:
-    """One built subproblem per primary objective, created on first use."""
+    """One built subproblem per primary objective, created on first use.
+
+    With ``compile_derivatives`` the first use builds every objective's subproblem (the NLP and the
+    hybrid solve them all), so that the derivatives missing from the cache compile side by side.
+    """
 
     def __init__(self, problem: Problem, settings: IpoptSettings, verbose: bool) -> None:
         self.problem, self.settings, self.verbose = problem, settings, verbose
@@ -152,7 +201,14 @@ class SubproblemCache:
     def __getitem__(self, primary: int) -> EpsilonConstraintSubproblem:
         if primary not in self._built:
             began = time.perf_counter()
-            self._built[primary] = EpsilonConstraintSubproblem(self.problem, primary, self.settings, self.verbose)
+            wanted = range(self.problem.n_obj) if self.settings.compile_derivatives else [primary]
+            built = {k: EpsilonConstraintSubproblem(self.problem, k, self.settings, self.verbose, compile_now=False)
+                     for k in wanted if k not in self._built}
+            if self.settings.compile_derivatives:
+                compile_derivatives(list(built.values()))
+            for subproblem in built.values():
+                subproblem.ipopt()
+            self._built.update(built)
             self.build_seconds += time.perf_counter() - began
         return self._built[primary]
 
@@ -219,13 +275,13 @@ class StepLog:
         self.replayed = len(self.steps)
         self.position = 0
 
-    def solve(self, primary: int, x0: NDArray[np.float64], epsilon: NDArray[np.float64] | None = None
-              ) -> SubproblemSolution:
+    def solve(self, primary: int, x0: NDArray[np.float64], epsilon: NDArray[np.float64] | None = None,
+              max_iter: int | None = None) -> SubproblemSolution:
         interrupts.check()
         if self.position < len(self.steps):
             solution = self.steps[self.position]
         else:
-            solution = self.cache[primary].solve(x0, epsilon)
+            solution = self.cache[primary].solve(x0, epsilon, max_iter)
             self.steps.append(solution)
             self.checkpoint.put(self.key, self.steps)
         self.position += 1
@@ -270,7 +326,7 @@ def solve_nlp(problem: Problem, settings: NLPSettings, progress: ProgressCallbac
         for k in range(problem.n_obj):
             best: tuple[float, NDArray[np.float64], NDArray[np.float64]] | None = None
             for s, x0 in enumerate(starts):
-                solution = steps.solve(k, x0)
+                solution = steps.solve(k, x0, max_iter=settings.multistart_max_iter if s > 0 else None)
                 ok, F = record("anchor", k, None, solution, f"optimum of {names[k]} (start {s + 1}/{len(starts)})")
                 if ok and (best is None or F[k] * signs[k] < best[0]):
                     best = (F[k] * signs[k], solution.x, F)

@@ -1,0 +1,62 @@
+"""The cache of compiled CasADi functions: shared libraries kept between runs, keyed by a hash of what they compute.
+
+The model's point function (:mod:`optim.batch`) and IPOPT's derivatives (:mod:`optim.solvers.compiled_derivatives`)
+are generated as C by CasADi, compiled once per machine and kept in :func:`jit_cache_dir`, each beside
+the SHA-256 of its bytes. A library is loaded only while it hashes to that digest
+(:func:`is_intact`): loading a damaged shared library (say, truncated by a full disk) kills the
+process with SIGBUS and no message, and would on every later run. Libraries are written atomically
+(:func:`store`), so concurrent sweep cases never load a half-written file.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import sys
+from pathlib import Path
+
+from optim.atomic import atomic_path, atomic_write_text
+
+
+def jit_cache_dir() -> Path:
+    """Where compiled functions are kept between runs (``OPTIM_CACHE`` or ~/.cache/optim)."""
+    return Path(os.environ.get("OPTIM_CACHE") or Path.home() / ".cache" / "optim") / "jit"
+
+
+def c_compiler() -> str | None:
+    """The C compiler to build with (``CC``, else cc or gcc), or None: none found, or ``OPTIM_JIT=0`` (then the
+    virtual machine evaluates, with the same numbers, slower)."""
+    if os.environ.get("OPTIM_JIT", "1") == "0":
+        return None
+    return shutil.which(os.environ.get("CC", "cc")) or shutil.which("gcc")
+
+
+def digest_path(library: Path) -> Path:
+    return library.with_name(library.name + ".sha256")
+
+
+def is_intact(library: Path) -> bool:
+    """Whether ``library`` is in the cache as it was built: its SHA-256 is the one recorded beside it.
+
+    A missing digest means the library is being written by another process or predates the digests:
+    it is built again, silently. A mismatch is reported in one line and the library rebuilt.
+    """
+    digest = digest_path(library)
+    if not library.is_file() or not digest.is_file():
+        return False
+    recorded = digest.read_text(encoding="utf-8").strip()
+    if hashlib.sha256(library.read_bytes()).hexdigest() == recorded:
+        return True
+    print(f"note: {library}: the cached compiled model is damaged (its sha256 is not the one recorded beside it); "
+          "rebuilding it", file=sys.stderr, flush=True)
+    return False
+
+
+def store(library: Path, built: bytes) -> Path:
+    """Put a freshly built library into the cache: atomically, then its digest (which makes it loadable)."""
+    library.parent.mkdir(parents=True, exist_ok=True)
+    with atomic_path(library) as tmp:
+        tmp.write_bytes(built)
+    atomic_write_text(digest_path(library), hashlib.sha256(built).hexdigest() + "\n")
+    return library
