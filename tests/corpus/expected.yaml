@@ -238,7 +238,7 @@ configs/031_nlp_with_nsga2_key.yaml:
   base: qtt_nlp.yaml
   set: {algorithm.pop_size: 50}
   command: evaluate {file}
-  error: '{file}: algorithm.pop_size: unknown key (expected one of: feasibility_margin, max_iter, multistart, n_levels, name, options, primary_objective, seed, tol)'
+  error: '{file}: algorithm.pop_size: unknown key (expected one of: compile_derivatives, feasibility_margin, max_iter, multistart, multistart_max_iter, n_levels, name, options, primary_objective, seed, tol)'
 
 configs/032_bounds_inverted.yaml:
   about: lower > upper
