@@ -192,13 +192,16 @@ def bench_peer(n_designs: int = 100) -> list[str]:
     X = random_designs(problem, n_designs)
     actions = {"project": lambda: problem.evaluate(X), "peer": lambda: peer.evaluate(X)}
     times: dict[str, list[float]] = {name: [] for name in actions}
-    for action in actions.values():
-        action()
-    for _ in range(3 * REPEATS):
+    # alternating blocks, the first call of each block not timed: numpy's BLAS threads keep spinning for a
+    # while after the peer's calls and take the core the batch path's second thread would use, so calls
+    # interleaved one by one time the project 25 % slow (9.8 against 7.8 ms here)
+    for _ in range(REPEATS):
         for name, action in actions.items():
-            start = time.perf_counter()
             action()
-            times[name].append(time.perf_counter() - start)
+            for _ in range(3):
+                start = time.perf_counter()
+                action()
+                times[name].append(time.perf_counter() - start)
     project, baseline = (statistics.median(times[k]) for k in ("project", "peer"))
     return [f"{'qtt':<14} {'batch vs vectorised numpy peer':<36} {baseline / project:>10.2f}× faster "
             f"({project * 1e3:.1f} ms against {baseline * 1e3:.1f} ms per population of {n_designs})"]
