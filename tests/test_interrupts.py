@@ -109,3 +109,18 @@ def test_an_interrupted_ipopt_solve_is_not_logged_or_checkpointed(tmp_path):
     assert all(step.status != "NonIpopt_Exception_Thrown" for step in steps.steps)
     assert len(Checkpoint(tmp_path / CHECKPOINT).get("nlp", [])) == len(steps.steps)
     assert interrupts.requested() is None  # cleared on leaving the block
+
+
+def test_ctrl_c_inside_the_cable_orientation_solves_stops_the_analysis():
+    """The optimised cabin orientation solves IPOPT per pose (analyze, report, evaluate): CasADi swallows a Ctrl-C
+    there too, and the analysis must stop rather than go on with the solve reported as failed."""
+    config = Path(QTT_CONFIG).with_name("fast_cable.yaml")
+    problem = assemble(config, ["problem.parameters.orientation=optimised"]).problem
+    design = dict(problem.reference_design)
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    with interrupts.handling():
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            for _ in range(50):  # 145 IPOPT solves each: the signal arrives inside one of them
+                problem.evaluate_design(design)
+        timer.join()

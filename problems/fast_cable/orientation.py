@@ -33,6 +33,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field, field_validator
 
+from optim import interrupts
 from optim.inputs import Struct
 from optim.schema import Float, Int, Range, StrictModel
 
@@ -127,6 +128,7 @@ class TiltOptimiser:
             s0 = self.least_tension(start, par)
             sol = self.solver(x0=np.r_[start, s0 if np.isfinite(s0) else 0.0], p=par, lbx=lbx, ubx=ubx,
                               lbg=self.lbg, ubg=self.ubg)
+            interrupts.check()  # CasADi swallows a Ctrl-C inside IPOPT and reports a failed solve: it is a stop
             status = str(self.solver.stats().get("return_status", "unknown"))
             statuses.append(status)
             solution = np.array(sol["x"]).ravel()[:2]
