@@ -156,7 +156,7 @@ def choose_design(args: argparse.Namespace, problem, loaded) -> tuple[dict[str, 
     if args.design is not None:
         if is_design_file(args.design):
             where = f"--design {args.design}"
-            return problem.check_design(read_design_file(Path(args.design), "--design"), where), where
+            return problem.check_design(read_design_file(Path(args.design), "--design", problem.name), where), where
         return problem.check_design(parse_design_argument(args.design), "--design"), "--design"
     if args.from_csv is not None:
         row = args.row or 0

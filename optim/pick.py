@@ -82,7 +82,7 @@ def read_run_front(run: Path) -> RunFront:
     """The front of run directory ``run`` (pareto.csv, with run.json's objectives and config.yaml's variables)."""
     from optim.assembly import assemble
     from optim.results import CONFIG_YAML, PARETO_CSV, read_run_info
-    from optim.tables import read_csv_table
+    from optim.tables import numeric_columns, read_csv_table
 
     run = Path(run)
     if not run.is_dir():
@@ -91,9 +91,12 @@ def read_run_front(run: Path) -> RunFront:
     info = read_run_info(run)
     if info is None:
         raise InputError(f"{run}: has no readable run.json; expected a run directory written by `optim run`")
-    if info.get("status") != "completed":
-        raise InputError(f"{run}: the run is {shown(info.get('status'))}, not completed; `optim run --resume {run}` "
-                         "finishes it")
+    status = info.get("status")
+    if status == "interrupted":
+        raise InputError(f"{run}: the run was interrupted; `optim run --resume {run}` finishes it")
+    if status != "completed":
+        raise InputError(f"{run}: the run {shown(status)} ({shown(info.get('message', ''))}); it has no front to "
+                         "choose from")
     table = read_csv_table(run / PARETO_CSV, str(run / PARETO_CSV))
     problem = assemble(run / CONFIG_YAML).problem
     objectives = [o["name"] for o in info.get("objectives", [])]
@@ -104,7 +107,11 @@ def read_run_front(run: Path) -> RunFront:
     if missing:
         raise InputError(f"{run / PARETO_CSV}: lacks the column{'s' if len(missing) > 1 else ''} "
                          f"{names_text(missing)} that its run.json and config.yaml name")
-    return RunFront(run, table, problem.variable_names, objectives, senses, constraints, units, problem)
+    # every cell a finite number (a run writes nothing else; an edited file may), as a numeric table
+    columns = [*problem.variable_names, *objectives, *constraints]
+    values = numeric_columns(table, columns, str(run / PARETO_CSV), "the run's variables, objectives and constraints")
+    numeric = pd.DataFrame(values, columns=columns)
+    return RunFront(run, numeric, problem.variable_names, objectives, senses, constraints, units, problem)
 
 
 def ideal_nadir_span(F: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
@@ -171,6 +178,8 @@ def parse_weights(text: str, objectives: Sequence[str]) -> NDArray[np.float64]:
         if name not in objectives:
             raise InputError(f"--weights: {key_text(name)} is not an objective of the run; expected one of "
                              f"{names_text(objectives)}")
+        if name in given:
+            raise InputError(f"--weights: {key_text(name)} is given twice")
         given[name] = number
     if not given or sum(given.values()) <= 0:
         raise InputError(f"--weights: got {shown(text)}, expected NAME=W,… with at least one W > 0 "
@@ -187,7 +196,7 @@ class Limit:
     value: float
 
     def __str__(self) -> str:
-        return f"{self.column} {self.operator} {self.value:g}"
+        return f"{self.column} {self.operator} {self.value:.12g}"
 
     def met(self, values: NDArray[np.float64]) -> NDArray[np.bool_]:
         return values <= self.value if self.operator == "<=" else values >= self.value
@@ -293,13 +302,17 @@ def pick(front: RunFront, knee: bool = False, weights: str | None = None, limits
 
 
 def _nearest_misses(front: RunFront, rows: NDArray[np.intp], limits: Sequence[Limit]) -> str:
-    """What the front reaches of each limit, for the message of an empty selection."""
-    parts = []
+    """What the front reaches of each limit, for the message of an empty selection: the best value of a limit no
+    row meets, else how many rows meet each limit alone (none meets them all at once)."""
+    parts, alone = [], []
     for limit in limits:
         values = front.table[limit.column].to_numpy(float)[rows]
+        met = int(limit.met(values).sum())
         best = values.min() if limit.operator == "<=" else values.max()
-        parts.append(f"{limit.column} reaches {best:.6g} at best")
-    return "; ".join(parts)
+        if not met:
+            parts.append(f"{limit.column} reaches {best:.6g} at best")
+        alone.append(f"{met} meet {limit}")
+    return "; ".join(parts) if parts else f"each is met alone ({', '.join(alone)}), never together"
 
 
 # ------------------------------------------------------------------------------------------------
@@ -341,15 +354,18 @@ def write_design_file(chosen: Pick, path: Path) -> Path:
     header = (f"# {DESIGN_FILE_KIND}: row {chosen.row} of {chosen.front.run / 'pareto.csv'}, picked by {chosen.rule}\n"
               "# use it with: optim evaluate CONFIG --design THIS_FILE (also analyze, report, design_from)\n")
     text = yaml.safe_dump(design_document(chosen), sort_keys=False, allow_unicode=True, width=10_000)
-    atomic_write_text(path, header + text)
+    atomic_write_text(design_file_target(path), header + text)
     return path
 
 
-def read_design_file(path: Path, where: str) -> dict[str, float]:
-    """The variables of a design.yaml written by ``optim pick`` (checked by the problem afterwards)."""
+def read_design_document(path: Path, where: str, problem: str | None = None) -> dict[str, Any]:
+    """A design file of ``optim pick``, checked: ``kind``, a ``design`` mapping of numbers, and (given ``problem``)
+    the problem it was picked for. The variables are checked by the problem afterwards."""
     from optim.config import read_yaml_file
 
     label = f"{where} {path}"
+    if not Path(path).is_file():
+        raise InputError(f"{label}: no such file; expected a design file written by `optim pick` (or NAME=VALUE,…)")
     document = read_yaml_file(path)
     if not isinstance(document, Mapping) or document.get("kind") != DESIGN_FILE_KIND:
         raise InputError(f"{label}: not a design file; expected the YAML `optim pick` writes (kind: "
@@ -357,12 +373,28 @@ def read_design_file(path: Path, where: str) -> dict[str, float]:
     design = document.get("design")
     if not isinstance(design, Mapping) or not design:
         raise InputError(f"{label}: design: expected a mapping NAME: VALUE of the variables")
-    out = {}
     for name, value in design.items():
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise InputError(f"{label}: design.{key_text(str(name))}: got {shown(value)}, expected a number")
-        out[str(name)] = float(value)
-    return out
+    picked_for = document.get("problem")
+    if problem is not None and picked_for not in (None, "", problem):
+        raise InputError(f"{label}: a design of problem {shown(picked_for)}, expected one of {shown(problem)}")
+    return dict(document)
+
+
+def read_design_file(path: Path, where: str, problem: str | None = None) -> dict[str, float]:
+    """The variables of a design file of ``optim pick`` (:func:`read_design_document`)."""
+    document = read_design_document(path, where, problem)
+    return {str(name): float(value) for name, value in document["design"].items()}
+
+
+def design_file_target(path: Path) -> Path:
+    """``pick --out``: a file to write (its directory created), never a directory."""
+    path = Path(path)
+    if path.is_dir():
+        raise InputError(f"--out {path}: is a directory; expected a file, e.g. {path / 'design.yaml'}")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return path
 
 
 def is_design_file(text: str) -> bool:
@@ -371,5 +403,5 @@ def is_design_file(text: str) -> bool:
 
 
 __all__ = ["Limit", "Pick", "RunFront", "ideal_nadir_span", "knee_index", "meets_limits", "parse_limits",
-           "parse_weights", "pick", "pseudo_weight_index", "pseudo_weights", "read_design_file", "read_run_front",
-           "write_design_file"]
+           "parse_weights", "pick", "pseudo_weight_index", "pseudo_weights", "read_design_document", "read_design_file",
+           "read_run_front", "write_design_file"]

@@ -179,6 +179,17 @@ def pareto_figure(fronts: Sequence[tuple[str, NDArray[np.float64]]], names: Sequ
     plt = pyplot()
     labels = list(labels) if labels is not None else [axis_label(n, s) for n, s in zip(names, senses, strict=True)]
     k = len(names)
+    if k == 1:  # a single objective has no front to draw: its values, sorted
+        fig, ax = plt.subplots(figsize=(7.5, 5))
+        for index, (label, F) in enumerate(fronts):
+            ax.plot(np.sort(F[:, 0]), marker=MARKERS[index % len(MARKERS)], linestyle="none",
+                    label=f"{label} ({len(F)})")
+        ax.set_xlabel("design, sorted by the objective")
+        ax.set_ylabel(labels[0])
+        ax.grid(True, alpha=0.3)
+        legend_outside(ax)
+        ax.set_title("Best designs")
+        return fig
     if k == 2:
         fig, ax = plt.subplots(figsize=(7.5, 5))
         for index, (label, F) in enumerate(fronts):

@@ -27,7 +27,7 @@ import numpy as np
 import pandas as pd
 
 from optim.errors import InputError
-from optim.pick import Pick, RunFront, pick, read_design_file, read_run_front
+from optim.pick import Pick, RunFront, pick, read_design_document, read_run_front
 from optim.results import CONFIG_YAML, HISTORY_CSV, PARETO_CSV, read_run_info
 
 REPORT_HTML = "report.html"
@@ -99,7 +99,16 @@ def front_figure(front: RunFront, chosen: int | None, outside: Mapping[str, floa
     labels = [f"{_labelled(n, front.units)} ({s})" for n, s in zip(front.objectives, front.senses, strict=True)]
     colour = np.where(front.feasible, "#1f77b4", "#999999")
     figure = go.Figure()
-    if len(front.objectives) == 2:
+    if len(front.objectives) == 1:  # no front: the designs' values against their row
+        y = front.table[front.objectives[0]].to_numpy(float)
+        figure.add_trace(go.Scatter(x=np.arange(len(y)), y=y, mode="markers", name="designs", customdata=data,
+                                    hovertemplate=template, marker={"size": 8, "color": colour}))
+        if chosen is not None:
+            figure.add_trace(go.Scatter(x=[chosen], y=[y[chosen]], mode="markers", name=f"chosen (row {chosen})",
+                                        customdata=data[[chosen]], hovertemplate=template,
+                                        marker={"size": 18, "symbol": "star", "color": "#d62728"}))
+        figure.update_layout(xaxis_title="row of pareto.csv", yaxis_title=labels[0])
+    elif len(front.objectives) == 2:
         x, y = (front.table[n].to_numpy(float) for n in front.objectives)
         figure.add_trace(go.Scatter(x=x, y=y, mode="markers", name="front", customdata=data, hovertemplate=template,
                                     marker={"size": 8, "color": colour}))
@@ -218,7 +227,8 @@ def metadata_section(run: Path, info: Mapping[str, Any]) -> str:
     versions = info.get("versions") or {}
     parts = ["<h2>Run</h2>", _table(rows, ["", ""])]
     if violating:
-        parts.append(f"<p>Of {infeasible.get('evaluations', '?')} evaluations, these violated each constraint:</p>")
+        evaluations = _text(infeasible.get("evaluations", "?"))
+        parts.append(f"<p>Of {evaluations} evaluations, these violated each constraint:</p>")
         parts.append(_table(list(violating.items()), ["constraint", "evaluations violating it"]))
     if versions:
         parts.append(_table(list(versions.items()), ["library", "version"]))
@@ -260,11 +270,20 @@ def analysis_section(problem, design: Mapping[str, float], directory: Path, writ
     return "".join(parts)
 
 
-def _chosen_design(front: RunFront, design_file: Path | None) -> tuple[Pick | None, dict[str, float], str]:
+def _chosen_design(front: RunFront, design_file: Path | None) -> tuple[Pick | None, dict[str, float] | None, str]:
+    """The design to report: the design file's, else the knee; (None, None, why) when the knee cannot be chosen."""
     if design_file is None:
-        chosen = pick(front)
+        try:
+            chosen = pick(front)
+        except InputError as exc:  # a tie, or no feasible row: the report is drawn without a chosen design
+            return None, None, (f"no design chosen ({exc.message}); `optim pick {front.run} --row N --out "
+                                "design.yaml`, then `optim report … --design design.yaml`")
         return chosen, chosen.design, f"no --design given: the knee of the front, row {chosen.row} ({chosen.rule})"
-    return None, read_design_file(Path(design_file), "--design"), f"from {design_file}"
+    document = read_design_document(Path(design_file), "--design", front.problem_name)
+    picked = document.get("picked") or {}
+    where = (f"; picked from row {picked.get('row')} of {picked.get('run')} by {picked.get('rule')}"
+             if isinstance(picked, Mapping) and picked.get("run") else "")
+    return None, {k: float(v) for k, v in document["design"].items()}, f"from {design_file}{where}"
 
 
 def _row_of(front: RunFront, design: Mapping[str, float]) -> int | None:
@@ -280,32 +299,38 @@ def _row_of(front: RunFront, design: Mapping[str, float]) -> int | None:
 def run_report(run: Path, design_file: Path | None, out: Path) -> dict[Path, str]:
     """report.html of one run, with its PNGs beside it (:mod:`optim.run_figures`) and the design's analysis."""
     from optim.compare import load_front
-    from optim.run_figures import variable_bounds, write_front_figures
+    from optim.run_figures import optional_table, variable_bounds, write_front_figures
 
     front = read_run_front(run)
     info = read_run_info(run) or {}
     problem = front.problem
     chosen, design, source = _chosen_design(front, design_file)
-    design = problem.check_design(design, f"--design {design_file}" if design_file else "the knee")
-    evaluated = problem.evaluate_design(design)
-    row = chosen.row if chosen is not None else _row_of(front, design)
+    if design is not None:
+        design = problem.check_design(design, f"--design {design_file}" if design_file else "the knee")
+        evaluated = problem.evaluate_design(design)
+        row = chosen.row if chosen is not None else _row_of(front, design)
+    else:
+        evaluated, row = None, None
     out.mkdir(parents=True, exist_ok=True)
     written: dict[Path, str] = {}
     pngs = write_front_figures([load_front(run, "", {})], [run], out)
     written.update({path: "figure (PNG) of the report" for path in pngs if path.suffix == ".png"})
 
-    outside = None if row is not None else evaluated[0]
+    outside = None if row is not None or evaluated is None else evaluated[0]
     sections = [f"<p class=\"note\">{_text(run.resolve())}: {len(front.table)} designs, "
                 f"{_text(info.get('message', ''))}</p>",
                 "<h2>Front</h2><p class=\"note\">Hover a point for its objectives and design variables; the star is "
-                "the chosen design.</p>" + _figure_html(front_figure(front, row, outside)),
-                design_section(front, design, source, evaluated)]
-    if problem.has_analysis:
-        sections.append(analysis_section(problem, design, out / "analysis", written))
+                "the chosen design.</p>" + _figure_html(front_figure(front, row, outside))]
+    if design is None:
+        sections.append(f"<h2>Chosen design</h2><p>{_text(source)}</p>")
+    else:
+        sections.append(design_section(front, design, source, evaluated))
+        if problem.has_analysis:
+            sections.append(analysis_section(problem, design, out / "analysis", written))
     parallel = parallel_figure(front, variable_bounds(run), row)
     sections.append("<h2>Parallel coordinates</h2><p class=\"note\">The chosen design is the line drawn dark; drag "
                     "along an axis to select a range.</p>" + _figure_html(parallel))
-    history = pd.read_csv(run / HISTORY_CSV) if (run / HISTORY_CSV).is_file() else pd.DataFrame()
+    history = optional_table(run / HISTORY_CSV)
     if {"evaluations", "hypervolume"} <= set(history.columns):
         sections.append("<h2>Convergence</h2>" + _figure_html(convergence_plot([(run.name, history)])))
     sections.append(metadata_section(run, info))
@@ -320,10 +345,11 @@ def sweep_report(sweep: Path, out: Path) -> dict[Path, str]:
     """report.html of a sweep directory: its summary, the compare table of its completed cases, their fronts."""
     from optim.compare import compare_as_given, load_front
     from optim.results import is_completed
-    from optim.run_figures import write_front_figures
+    from optim.run_figures import optional_table, write_front_figures
     from optim.sweep import SUMMARY_CSV
+    from optim.tables import read_csv_table
 
-    summary = pd.read_csv(sweep / SUMMARY_CSV)
+    summary = read_csv_table(sweep / SUMMARY_CSV, str(sweep / SUMMARY_CSV))
     cases = sorted(p for p in sweep.iterdir() if p.is_dir() and (p / PARETO_CSV).is_file() and is_completed(p))
     if not cases:
         raise InputError(f"{sweep}: no completed case to report; `optim sweep` runs them")
@@ -343,7 +369,7 @@ def sweep_report(sweep: Path, out: Path) -> dict[Path, str]:
     if len(first.objectives) >= 2:
         tables = [(case.name, pd.read_csv(case / PARETO_CSV)) for case in cases]
         sections.append("<h2>Fronts</h2>" + _figure_html(fronts_overlay(tables, first.objectives, first.senses, units)))
-    histories = [(case.name, pd.read_csv(case / HISTORY_CSV)) for case in cases if (case / HISTORY_CSV).is_file()]
+    histories = [(case.name, optional_table(case / HISTORY_CSV)) for case in cases]
     histories = [(n, h) for n, h in histories if {"evaluations", "hypervolume"} <= set(h.columns)]
     if histories:
         sections.append("<h2>Convergence</h2>" + _figure_html(convergence_plot(histories)))

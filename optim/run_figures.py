@@ -19,6 +19,14 @@ from optim.compare import Front, recorded_bounds
 from optim.results import HISTORY_CSV, PARETO_CSV, read_run_info
 
 
+def optional_table(path: Path) -> pd.DataFrame:
+    """A CSV a run may lack (history.csv): its table, or an empty one when it is missing or empty."""
+    try:
+        return pd.read_csv(path) if path.is_file() else pd.DataFrame()
+    except pd.errors.EmptyDataError:
+        return pd.DataFrame()
+
+
 def objective_labels(fronts: Sequence[Front], runs: Sequence[Path]) -> list[str]:
     """Axis labels of the first front's objectives: name, sense, and the unit and description of a run.json."""
     from optim.plotting import axis_label
@@ -51,7 +59,7 @@ def write_front_figures(fronts: Sequence[Front], paths: Sequence[Path], out: Pat
         written += parallel_coordinates(run, out, first.objectives[0], labels[0], formats)
     histories = []
     for run in runs:
-        history = pd.read_csv(run / HISTORY_CSV) if (run / HISTORY_CSV).exists() else pd.DataFrame()
+        history = optional_table(run / HISTORY_CSV)
         if {"generation", "evaluations", "hypervolume"} <= set(history.columns):
             histories.append((run.name, history, recorded_bounds(run)))
     if histories:

@@ -163,7 +163,7 @@ def parse_design_from(text: str, source: str) -> dict[str, float]:
     path_text, _, fragment = text.partition("#")
     if path_text.endswith((".yaml", ".yml")) and not fragment:
         try:
-            design = read_design_file(Path(path_text), where)
+            design = read_design_file(Path(path_text), where, "qtt")
         except InputError as exc:
             raise ConfigError(exc.message) from None
         missing = [name for name in VARIABLE_NAMES if name not in design]

@@ -83,9 +83,14 @@ def test_limits_select_the_best_feasible_row():
     chosen = pick(front, limits="loss_W<=7.5")
     allowed = np.flatnonzero((f2 <= 7.5) & (g <= 0))
     assert chosen.row == allowed[np.argmin(f1[allowed])]
-    # a limit on a variable and a lower limit, then the knee of what remains
-    kneed = pick(front, limits="x>=10,x<=30", knee=True)
-    assert 10 <= kneed.row <= 30 and g[kneed.row] <= 0
+    # a limit on a variable, then the knee of what remains, normalised over the whole feasible front
+    kneed = pick(front, limits="x>=30", knee=True)
+    feasible = np.flatnonzero(g <= 0)
+    F = np.column_stack([f1, f2])
+    scaled = (F - F[feasible].min(axis=0)) / (F[feasible].max(axis=0) - F[feasible].min(axis=0))
+    allowed = feasible[feasible >= 30]
+    assert kneed.row == allowed[np.argmin(np.linalg.norm(scaled[allowed], axis=1))]
+    assert pick(front, knee=True).row < 30  # the limit moved the choice
 
 
 def test_ties_and_empty_selections_are_refused():
@@ -100,6 +105,10 @@ def test_ties_and_empty_selections_are_refused():
         pick(front_of(f1, 4.0 - f1), limits="x<3")
     with pytest.raises(InputError, match=r"--row 9: out of range"):
         pick(front_of(f1, 4.0 - f1), row=9)
+    with pytest.raises(InputError, match=r"each is met alone \(1 meet cost_EUR <= 1, 1 meet loss_W <= 1\), never "):
+        pick(front_of(f1, 4.0 - f1), limits="cost_EUR<=1,loss_W<=1")
+    with pytest.raises(InputError, match=r"--weights: cost_EUR is given twice"):
+        pick(front_of(f1, 4.0 - f1), weights="cost_EUR=1,cost_EUR=0")
 
 
 # ------------------------------------------------------------------------------------------------
@@ -168,3 +177,28 @@ def test_a_picked_design_stands_on_its_front():
     assert standing_against_front(np.array([2.5, 2.5]), front, names, senses).startswith("dominated by 1 of 3")
     # (2, 2) against (1.5, 1.5): a third worse, relative to the design's values
     assert "worse by 33.3 %" in standing_against_front(np.array([1.5, 1.5]), front, names, senses)
+
+
+def test_edited_fronts_and_design_files_are_one_line_errors(qtt_run, tmp_path, capsys):
+    import json
+    import shutil
+
+    edited = tmp_path / "edited"
+    shutil.copytree(qtt_run, edited)
+    table = pd.read_csv(edited / "pareto.csv")
+    table.loc[2, "max_condition_number"] = np.nan
+    table.to_csv(edited / "pareto.csv", index=False)
+    assert "row 2: max_condition_number" in cli_error(capsys, ["pick", str(edited)])
+    info = json.loads((qtt_run / "run.json").read_text())
+    (edited / "run.json").write_text(json.dumps({**info, "status": "failed", "message": "no feasible design"}))
+    assert "it has no front to choose from" in cli_error(capsys, ["pick", str(edited)])
+    message = cli_error(capsys, ["pick", str(qtt_run), "--out", str(tmp_path)])
+    assert message.startswith(f"--out {tmp_path}: is a directory")
+    design = tmp_path / "deep" / "er" / "design.yaml"  # --out's directories are made
+    assert main(["pick", str(qtt_run), "--out", str(design)]) == 0
+    capsys.readouterr()
+    other = design.read_text().replace("problem: qtt", "problem: fast_cable")
+    (tmp_path / "other.yaml").write_text(other)
+    assert "a design of problem 'fast_cable', expected one of 'qtt'" in cli_error(
+        capsys, ["evaluate", QTT_CONFIG, "--design", str(tmp_path / "other.yaml")])
+    assert "no such file" in cli_error(capsys, ["evaluate", QTT_CONFIG, "--design", str(tmp_path / "none.yaml")])

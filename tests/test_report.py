@@ -14,6 +14,7 @@ import subprocess
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from optim.cli import main
@@ -103,16 +104,49 @@ def test_report_refuses_bad_targets(qtt_run, tmp_path, capsys):
     (tmp_path / "bad.yaml").write_text("kind: optim design\ndesign: {r_B1_mm: 1}\n")
     message = cli_error(capsys, ["report", str(qtt_run), "--design", str(tmp_path / "bad.yaml"), "--out",
                                  str(tmp_path / "r")])
-    assert "--design" in message
+    assert message.startswith(f"--design {tmp_path / 'bad.yaml'}: ") and "r_B2_mm" in message
+
+
+def objectives_run(tmp_path: Path, objectives: str) -> Path:
+    run = tmp_path / "run"
+    assert main(["run", QTT_CONFIG, "--set", f"problem.objectives=[{objectives}]", "--set", "algorithm.pop_size=30",
+                 "--set", "algorithm.termination.n_gen=10", "--out", str(run), "--quiet"]) == 0
+    return run
+
+
+@pytest.fixture(scope="module")
+def three_objective_report(tmp_path_factory) -> Path:
+    where = tmp_path_factory.mktemp("three")
+    run = objectives_run(where, "max_leg_force_kN,max_condition_number,max_condition_number_frobenius")
+    assert main(["report", str(run), "--out", str(where / "report")]) == 0
+    return where / "report" / "report.html"
+
+
+def test_three_objectives_give_a_scatter_matrix(three_objective_report):
+    assert '"type":"splom"' in three_objective_report.read_text(encoding="utf-8")
 
 
 @needs_browser
-def test_three_objectives_give_a_scatter_matrix(tmp_path):
-    run = tmp_path / "run3"
-    assert main(["run", QTT_CONFIG, "--set", "problem.objectives=[max_leg_force_kN,max_condition_number,"
-                 "max_condition_number_frobenius]", "--set", "algorithm.pop_size=30", "--set",
-                 "algorithm.termination.n_gen=10", "--out", str(run), "--quiet"]) == 0
-    assert main(["report", str(run), "--out", str(tmp_path / "report3")]) == 0
-    page = tmp_path / "report3" / "report.html"
-    assert '"type":"splom"' in page.read_text(encoding="utf-8")
-    assert_rendered(page, tmp_path, plots=3)
+def test_the_scatter_matrix_renders_in_chromium(three_objective_report, tmp_path):
+    assert_rendered(three_objective_report, tmp_path, plots=3)
+
+
+def test_one_objective_is_reported_and_plotted(tmp_path):
+    run = objectives_run(tmp_path, "max_leg_force_kN")
+    assert main(["report", str(run), "--out", str(tmp_path / "report1")]) == 0
+    assert (tmp_path / "report1" / "pareto.png").is_file()
+    assert "row of pareto.csv" in (tmp_path / "report1" / "report.html").read_text(encoding="utf-8")
+
+
+def test_a_tied_knee_gives_a_report_without_a_chosen_design(qtt_run, tmp_path):
+    import shutil
+
+    tied = tmp_path / "tied"
+    shutil.copytree(qtt_run, tied, ignore=shutil.ignore_patterns("report"))
+    table = pd.read_csv(tied / "pareto.csv")
+    for row in range(len(table)):  # every row the same design: every rule ties
+        table.loc[row] = table.loc[0]
+    table.to_csv(tied / "pareto.csv", index=False)
+    assert main(["report", str(tied), "--out", str(tmp_path / "r")]) == 0
+    text = (tmp_path / "r" / "report.html").read_text(encoding="utf-8")
+    assert "no design chosen (--knee: rows 0, 1" in text and "Analysis of the chosen design" not in text
