@@ -12,7 +12,6 @@ from __future__ import annotations
 import ctypes
 import hashlib
 import os
-import shutil
 import subprocess
 import tempfile
 from collections.abc import Sequence
@@ -22,7 +21,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 
-from optim.jit_cache import c_compiler, is_intact, jit_cache_dir, store
+from optim.jit_cache import c_compiler, is_intact, jit_cache_dir, store, write_c_source
 
 
 def default_threads() -> int:
@@ -81,11 +80,7 @@ def compiled_library(function: ca.Function) -> tuple[str, Path] | None:
         library = jit_cache_dir() / f"{name}.so"
         if not is_intact(library):
             with tempfile.TemporaryDirectory() as work:
-                source = Path(work) / f"{name}.c"
-                renamed = ca.Function(name, function.sx_in(), function.call(function.sx_in()),
-                                      function.name_in(), function.name_out())
-                renamed.generate(source.name, {"with_header": False})
-                shutil.move(source.name, source)
+                source = write_c_source(function, name, Path(work))
                 with source.open("a", encoding="utf-8") as handle:
                     handle.write(COLUMN_LOOP_C.format(name=name))
                 target = Path(work) / f"{name}.so"

@@ -32,6 +32,19 @@ def c_compiler() -> str | None:
     return shutil.which(os.environ.get("CC", "cc")) or shutil.which("gcc")
 
 
+def write_c_source(function, symbol: str, directory: Path) -> Path:
+    """CasADi's C of ``function`` under the name ``symbol`` (a wrapper of the same graph, so that no two cached
+    libraries export one symbol), written into ``directory``, never the working directory: ``symbol``.c."""
+    import casadi as ca
+
+    inputs = function.sx_in() if function.is_a("SXFunction") else function.mx_in()
+    named = ca.Function(symbol, inputs, function.call(inputs), function.name_in(), function.name_out())
+    generator = ca.CodeGenerator(f"{symbol}.c", {"with_header": False})
+    generator.add(named)
+    generator.generate(f"{directory}{os.sep}")
+    return Path(directory) / f"{symbol}.c"
+
+
 def digest_path(library: Path) -> Path:
     return library.with_name(library.name + ".sha256")
 

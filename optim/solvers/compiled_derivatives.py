@@ -23,7 +23,7 @@ from pathlib import Path
 import casadi as ca
 
 from optim.batch import default_threads
-from optim.jit_cache import c_compiler, is_intact, jit_cache_dir, store
+from optim.jit_cache import c_compiler, is_intact, jit_cache_dir, store, write_c_source
 
 #: the functions :func:`compile_derivatives` compiles: nlpsol's option for each, and the function it replaces
 COMPILED_FUNCTIONS = {"hess_lag": "nlp_hess_l", "jac_g": "nlp_jac_g"}
@@ -94,13 +94,7 @@ def _build(jobs: list[tuple[str, object, str, Path]], compiler: str) -> set[Path
         try:
             for symbol, subproblem, option, library in jobs:
                 function = subproblem.ipopt().get_function(COMPILED_FUNCTIONS[option])
-                # under its own name (a wrapper of the same graph), so that no two libraries export one symbol
-                named = ca.Function(symbol, function.mx_in(), function.call(function.mx_in()),
-                                    function.name_in(), function.name_out())
-                source = Path(work) / f"{symbol}.c"
-                generator = ca.CodeGenerator(source.name, {"with_header": False})
-                generator.add(named)
-                generator.generate(f"{work}{os.sep}")
+                source = write_c_source(function, symbol, Path(work))
                 target = source.with_suffix(".so")
                 while len(running) >= default_threads():
                     built |= _finish(running[0])
