@@ -60,6 +60,8 @@ class RunFront:
     units: dict[str, str] = field(default_factory=dict)
     #: the run's problem, assembled from its config.yaml (None for a bare table)
     problem: Problem | None = None
+    #: what the run's run.json holds ({} for a bare table)
+    info: dict[str, Any] = field(default_factory=dict)
 
     @property
     def problem_name(self) -> str:
@@ -111,7 +113,7 @@ def read_run_front(run: Path) -> RunFront:
     columns = [*problem.variable_names, *objectives, *constraints]
     values = numeric_columns(table, columns, str(run / PARETO_CSV), "the run's variables, objectives and constraints")
     numeric = pd.DataFrame(values, columns=columns)
-    return RunFront(run, numeric, problem.variable_names, objectives, senses, constraints, units, problem)
+    return RunFront(run, numeric, problem.variable_names, objectives, senses, constraints, units, problem, info)
 
 
 def ideal_nadir_span(F: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:

@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from optim.atomic import atomic_write_text
 from optim.errors import InputError
 from optim.pick import Pick, RunFront, pick, read_design_document, read_run_front
 from optim.results import CONFIG_YAML, HISTORY_CSV, PARETO_CSV, read_run_info
@@ -209,10 +210,10 @@ def _image(path: Path, caption: str) -> str:
 
 def metadata_section(run: Path, info: Mapping[str, Any]) -> str:
     """The run's status, budget, time, infeasible evaluations, versions and config.yaml."""
-    from optim.config import read_yaml_file
+    from optim.config import read_yaml
 
     config = (run / CONFIG_YAML).read_text(encoding="utf-8") if (run / CONFIG_YAML).is_file() else ""
-    settings = (read_yaml_file(run / CONFIG_YAML) or {}).get("algorithm") if config else None
+    settings = (read_yaml(config) or {}).get("algorithm") if config else None
     algorithm = json.dumps(settings, default=str) if settings else ""
     rows = [("problem", info.get("problem", "")), ("status", info.get("status", "")),
             ("solver", info.get("message", "")), ("seed", info.get("seed", "")),
@@ -299,11 +300,10 @@ def _row_of(front: RunFront, design: Mapping[str, float]) -> int | None:
 def run_report(run: Path, design_file: Path | None, out: Path) -> dict[Path, str]:
     """report.html of one run, with its PNGs beside it (:mod:`optim.run_figures`) and the design's analysis."""
     from optim.compare import load_front
-    from optim.run_figures import optional_table, variable_bounds, write_front_figures
+    from optim.run_figures import optional_table, write_front_figures
 
     front = read_run_front(run)
-    info = read_run_info(run) or {}
-    problem = front.problem
+    info, problem = front.info, front.problem
     chosen, design, source = _chosen_design(front, design_file)
     if design is not None:
         design = problem.check_design(design, f"--design {design_file}" if design_file else "the knee")
@@ -327,7 +327,7 @@ def run_report(run: Path, design_file: Path | None, out: Path) -> dict[Path, str
         sections.append(design_section(front, design, source, evaluated))
         if problem.has_analysis:
             sections.append(analysis_section(problem, design, out / "analysis", written))
-    parallel = parallel_figure(front, variable_bounds(run), row)
+    parallel = parallel_figure(front, {v.name: (v.lower, v.upper) for v in problem.variables}, row)
     sections.append("<h2>Parallel coordinates</h2><p class=\"note\">The chosen design is the line drawn dark; drag "
                     "along an axis to select a range.</p>" + _figure_html(parallel))
     history = optional_table(run / HISTORY_CSV)
@@ -335,8 +335,6 @@ def run_report(run: Path, design_file: Path | None, out: Path) -> dict[Path, str
         sections.append("<h2>Convergence</h2>" + _figure_html(convergence_plot([(run.name, history)])))
     sections.append(metadata_section(run, info))
     page = out / REPORT_HTML
-    from optim.atomic import atomic_write_text
-
     atomic_write_text(page, _page(f"{front.problem_name}: {run.name}", sections))
     return {page: f"the report ({page.stat().st_size / 1e6:.1f} MB; opens offline in a browser)"} | written
 
@@ -374,8 +372,6 @@ def sweep_report(sweep: Path, out: Path) -> dict[Path, str]:
     if histories:
         sections.append("<h2>Convergence</h2>" + _figure_html(convergence_plot(histories)))
     page = out / REPORT_HTML
-    from optim.atomic import atomic_write_text
-
     atomic_write_text(page, _page(f"sweep {sweep.name}", sections))
     return {page: f"the sweep's report ({page.stat().st_size / 1e6:.1f} MB)"} | written
 
