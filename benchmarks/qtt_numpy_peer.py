@@ -2,7 +2,8 @@
 
 An independent implementation of the leg forces and the 2-norm condition number of
 ``problems/qtt.py`` (RAA 23:095022 §4.1, §5.1), written from the paper and not from the CasADi
-graph: its own attachment points, rotation, statics, homogenised Jacobian and elevation maximum,
+graph: its own attachment points, rotation, statics and homogenised Jacobian (the exact elevation maximum is
+the vectorised peer's, :mod:`optim.peer`),
 called from a per-design, per-pose Python loop (pymoo's ``ElementwiseProblem`` style). It is a
 peer baseline for the benchmarks, not part of the framework:
 
@@ -20,7 +21,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-MM, DEG, KN = 1e-3, np.pi / 180.0, 1e-3
+# units and the exact elevation maximum are shared with the vectorised peer (optim.peer), also written from the paper
+from optim.peer import DEG, KN, MM, max_abs_over_elevation
 
 
 def qtt_numpy_design_pose(x_si: NDArray[np.float64], pose: NDArray[np.float64], r_P: float, length: float,
@@ -57,17 +59,6 @@ def qtt_numpy_design_pose(x_si: NDArray[np.float64], pose: NDArray[np.float64], 
     J_h[:, 3:] /= length
     sv = np.linalg.svd(J_h, compute_uv=False)
     return forces, lengths / l0, float(sv[0] / sv[-1])
-
-
-def max_abs_over_elevation(a: NDArray[np.float64], b: NDArray[np.float64], lo: float, hi: float
-                           ) -> NDArray[np.float64]:
-    """Exact max over φ ∈ [lo, hi] of |a cos φ + b sin φ|, elementwise: end points, or the peak √(a²+b²)."""
-    ends = np.maximum(np.abs(a * np.cos(lo) + b * np.sin(lo)), np.abs(a * np.cos(hi) + b * np.sin(hi)))
-    peak = np.arctan2(b, a)  # f = √(a²+b²) cos(φ − peak); |f| is largest at peak and peak ± π
-    inside = np.zeros(np.shape(a), dtype=bool)
-    for shift in (-2 * np.pi, -np.pi, 0.0, np.pi, 2 * np.pi):
-        inside |= (lo <= peak + shift) & (peak + shift <= hi)
-    return np.where(inside, np.hypot(a, b), ends)
 
 
 def qtt_numpy_objectives(problem, X: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -19,10 +19,11 @@ pass/fail threshold:
   Table 3 as reference design), how the cost grows with the population and the workspace sampling, with
   peak resident memory (a fresh process each), and a 4-case sweep with 1 and 2 workers.
 
-An independent plain-numpy QTT model, the loop a competent user would write by hand, lives with
-the repository's benchmarks (``benchmarks/qtt_numpy_peer.py``), not here: this module reads no
-file of the repository but the example configs that ship with the package (:mod:`optim.examples`),
-so it runs the same from an installed package.
+The vectorised plain-numpy QTT peer (:mod:`optim.peer`, what a competent pymoo user writes) ships
+with the package and is timed here against the batch path and the default run; the per-design,
+per-pose numpy loop lives with the repository's benchmarks (``benchmarks/qtt_numpy_peer.py``): this
+module reads no file of the repository but the example configs that ship with the package
+(:mod:`optim.examples`), so it runs the same from an installed package.
 """
 
 from __future__ import annotations

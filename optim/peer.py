@@ -42,13 +42,13 @@ import numpy as np
 from numpy.typing import NDArray
 from pymoo.core.problem import Problem
 
+# the project's reporting conventions, not its model: how an undefined design is handed to pymoo, and when a
+# Jacobian counts as singular (optim.pymoo_problem, optim.problem, problems/platform.py ``condition_numbers``)
+from optim.problem import INVALID_DESIGN_VIOLATION
+from optim.problems.platform import SINGULAR_RATIO
+from optim.pymoo_problem import UNDEFINED_OBJECTIVE
+
 MM, DEG, KN = 1e-3, np.pi / 180.0, 1e-3
-#: objective handed to pymoo for a design that cannot be evaluated (as optim.pymoo_problem does)
-UNDEFINED_OBJECTIVE = 1.0e30
-#: finite constraint value of a design that cannot be evaluated, or of a non-finite constraint (as optim.problem)
-INVALID_DESIGN_VIOLATION = 1.0e6
-#: a Jacobian with σ_min ≤ SINGULAR_RATIO·σ_max is singular (as problems/platform.py ``condition_numbers``)
-SINGULAR_RATIO = 1e-12
 OBJECTIVES = ("max_leg_force_kN", "max_condition_number")
 #: (x, y) signs of the joints on their ring (§5.1): the angle of each joint's ring is [α1 α1 α2 α2 α3 α3] for B
 B_SIGNS = np.array([[1, 1], [1, -1], [-1, -1], [-1, 1], [1, -1], [1, 1]], dtype=float)
