@@ -18,7 +18,7 @@ from typing import Any
 
 from optim.config import override_strings
 from optim.errors import InputError
-from optim.results import CONFIG_YAML, check_config_unedited, config_file_text, read_run_info
+from optim.results import CONFIG_YAML, check_config_unedited, config_file_text, is_completed, read_run_info
 
 #: test hook (tests only, beside OPTIM_KILL_AT of :func:`optim.checkpoint.inject_fault`): with
 #: ``OPTIM_KILL_CASE=<case name>``, OPTIM_KILL_AT applies to that case's first run only, not to the other cases
@@ -93,7 +93,7 @@ def directory_state(case_dir: Path, expected: str) -> str:
     if not config.is_file():
         raise InputError(f"{case_dir}: holds files optim did not write for this case (no {CONFIG_YAML}){keep}")
     if config.stat().st_size == len(wanted) and config.read_bytes() == wanted:
-        return COMPLETED if (read_run_info(case_dir) or {}).get("status") == "completed" else UNFINISHED
+        return COMPLETED if is_completed(case_dir) else UNFINISHED
     try:  # not worth reading if far longer than any config optim writes
         ours = config.stat().st_size < 16 * len(wanted) and check_config_unedited(case_dir) is None
     except (InputError, UnicodeDecodeError):
