@@ -144,8 +144,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def choose_design(args: argparse.Namespace, problem, loaded) -> tuple[dict[str, float], str]:
     """The design of --design, --from-csv/--row or the config's reference_design, validated."""
-    from optim.designs import design_from_csv, parse_design_argument
-    from optim.pick import is_design_file, read_design_file
+    from optim.designs import design_from_csv, is_design_file, parse_design_argument, read_design_file
 
     if args.design is not None and args.from_csv is not None:
         raise InputError("--design and --from-csv: give one of them, not both")

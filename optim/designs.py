@@ -1,6 +1,7 @@
-"""One design given by a user: ``--design NAME=VALUE,…`` or a row of a CSV with the variables as columns.
+"""One design given by a user: ``--design NAME=VALUE,…``, a design file of ``optim pick`` (design.yaml) or a
+row of a CSV with the variables as columns.
 
-Both give the variables by name; the problem's :meth:`~optim.problem.Problem.check_design` then
+Each gives the variables by name; the problem's :meth:`~optim.problem.Problem.check_design` then
 checks them (every variable, finite, within bounds). Every bad input is an
 :class:`~optim.errors.InputError` with a one-line message naming the argument, the value and what
 was expected.
@@ -8,10 +9,14 @@ was expected.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 from optim.errors import InputError, key_text, number_expected, parse_number, shown
+
+#: the file ``optim pick`` writes and ``--design`` reads, marked by its first key
+DESIGN_FILE_KIND = "optim design"
 
 
 def parse_design_argument(text: str) -> dict[str, float]:
@@ -44,3 +49,38 @@ def design_from_csv(path: Path, row: int, names: Sequence[str]) -> dict[str, flo
                          f"row{'s' if len(frame) > 1 else ''} (0 … {len(frame) - 1})")
     values = numeric_columns(frame, names, label, "the problem's variables", rows=[row])
     return dict(zip(names, values[0].tolist(), strict=True))
+
+
+def read_design_document(path: Path, where: str, problem: str | None = None) -> dict[str, Any]:
+    """A design file of ``optim pick``, checked: ``kind``, a ``design`` mapping of numbers, and (given ``problem``)
+    the problem it was picked for. The variables are checked by the problem afterwards."""
+    from optim.config import read_yaml_file
+
+    label = f"{where} {path}"
+    if not Path(path).is_file():
+        raise InputError(f"{label}: no such file; expected a design file written by `optim pick` (or NAME=VALUE,…)")
+    document = read_yaml_file(path)
+    if not isinstance(document, Mapping) or document.get("kind") != DESIGN_FILE_KIND:
+        raise InputError(f"{label}: not a design file; expected the YAML `optim pick` writes (kind: "
+                         f"{DESIGN_FILE_KIND!r}, design: {{NAME: VALUE, …}})")
+    design = document.get("design")
+    if not isinstance(design, Mapping) or not design:
+        raise InputError(f"{label}: design: expected a mapping NAME: VALUE of the variables")
+    for name, value in design.items():
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise InputError(f"{label}: design.{key_text(str(name))}: got {shown(value)}, expected a number")
+    picked_for = document.get("problem")
+    if problem is not None and picked_for not in (None, "", problem):
+        raise InputError(f"{label}: a design of problem {shown(picked_for)}, expected one of {shown(problem)}")
+    return dict(document)
+
+
+def read_design_file(path: Path, where: str, problem: str | None = None) -> dict[str, float]:
+    """The variables of a design file of ``optim pick`` (:func:`read_design_document`)."""
+    document = read_design_document(path, where, problem)
+    return {str(name): float(value) for name, value in document["design"].items()}
+
+
+def is_design_file(text: str) -> bool:
+    """Whether a ``--design`` argument names a file rather than ``NAME=VALUE,…``."""
+    return text.endswith((".yaml", ".yml")) or ("=" not in text and Path(text).is_file())

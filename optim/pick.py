@@ -28,7 +28,7 @@ Ties (two rows equally near, within 1e-12 of the criterion) and an empty selecti
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
@@ -38,13 +38,12 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
+from optim.designs import DESIGN_FILE_KIND
 from optim.errors import InputError, key_text, names_text, parse_number, shown
 from optim.problem import Problem
 
 #: two criterion values closer than this (relative to the larger, or absolutely below it) tie
 TIE_TOLERANCE = 1e-12
-#: the file ``optim pick`` writes and ``--design`` reads, marked by its first key
-DESIGN_FILE_KIND = "optim design"
 
 
 @dataclass
@@ -360,36 +359,6 @@ def write_design_file(chosen: Pick, path: Path) -> Path:
     return path
 
 
-def read_design_document(path: Path, where: str, problem: str | None = None) -> dict[str, Any]:
-    """A design file of ``optim pick``, checked: ``kind``, a ``design`` mapping of numbers, and (given ``problem``)
-    the problem it was picked for. The variables are checked by the problem afterwards."""
-    from optim.config import read_yaml_file
-
-    label = f"{where} {path}"
-    if not Path(path).is_file():
-        raise InputError(f"{label}: no such file; expected a design file written by `optim pick` (or NAME=VALUE,…)")
-    document = read_yaml_file(path)
-    if not isinstance(document, Mapping) or document.get("kind") != DESIGN_FILE_KIND:
-        raise InputError(f"{label}: not a design file; expected the YAML `optim pick` writes (kind: "
-                         f"{DESIGN_FILE_KIND!r}, design: {{NAME: VALUE, …}})")
-    design = document.get("design")
-    if not isinstance(design, Mapping) or not design:
-        raise InputError(f"{label}: design: expected a mapping NAME: VALUE of the variables")
-    for name, value in design.items():
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise InputError(f"{label}: design.{key_text(str(name))}: got {shown(value)}, expected a number")
-    picked_for = document.get("problem")
-    if problem is not None and picked_for not in (None, "", problem):
-        raise InputError(f"{label}: a design of problem {shown(picked_for)}, expected one of {shown(problem)}")
-    return dict(document)
-
-
-def read_design_file(path: Path, where: str, problem: str | None = None) -> dict[str, float]:
-    """The variables of a design file of ``optim pick`` (:func:`read_design_document`)."""
-    document = read_design_document(path, where, problem)
-    return {str(name): float(value) for name, value in document["design"].items()}
-
-
 def design_file_target(path: Path) -> Path:
     """``pick --out``: a file to write (its directory created), never a directory."""
     path = Path(path)
@@ -399,11 +368,5 @@ def design_file_target(path: Path) -> Path:
     return path
 
 
-def is_design_file(text: str) -> bool:
-    """Whether a ``--design`` argument names a file rather than ``NAME=VALUE,…``."""
-    return text.endswith((".yaml", ".yml")) or ("=" not in text and Path(text).is_file())
-
-
 __all__ = ["Limit", "Pick", "RunFront", "ideal_nadir_span", "knee_index", "meets_limits", "parse_limits",
-           "parse_weights", "pick", "pseudo_weight_index", "pseudo_weights", "read_design_document", "read_design_file",
-           "read_run_front", "write_design_file"]
+           "parse_weights", "pick", "pseudo_weight_index", "pseudo_weights", "read_run_front", "write_design_file"]

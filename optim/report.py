@@ -27,8 +27,9 @@ import numpy as np
 import pandas as pd
 
 from optim.atomic import atomic_write_text
+from optim.designs import read_design_document
 from optim.errors import InputError
-from optim.pick import Pick, RunFront, pick, read_design_document, read_run_front
+from optim.pick import Pick, RunFront, pick, read_run_front
 from optim.results import CONFIG_YAML, HISTORY_CSV, PARETO_CSV, read_run_info
 
 REPORT_HTML = "report.html"

@@ -156,7 +156,7 @@ class QTTSectionParameters(StrictModel):
 def parse_design_from(text: str, source: str) -> dict[str, float]:
     """``'path.csv#row=N'`` → the qtt design of that row, or ``'design.yaml'`` (of ``optim pick``) → its
     design; a ConfigError naming the key otherwise."""
-    from optim.pick import read_design_file
+    from optim.designs import read_design_file
     from optim.tables import numeric_columns, read_csv_table
 
     where = f"{source}: problem.parameters.geometry.design_from"
