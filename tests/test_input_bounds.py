@@ -87,15 +87,19 @@ def returns_promptly(function, *args):
 
 
 class EventCounter:
-    """Counts the parser events the config loaders consume (the composer's work)."""
+    """Counts the parser events the config loaders consume (the composer's work): in all, and per loader, since
+    a document libyaml refuses itself is parsed again by the pure-Python loader for its message (PyYAML 6.0.4's
+    libyaml refuses 5000 nested lists at its first event; 6.0.3's parses them up to our limit)."""
 
     def __init__(self, monkeypatch: pytest.MonkeyPatch) -> None:
         self.events = 0
+        self.by_loader: dict[str, int] = {}
         for loader in {ConfigLoader, PythonConfigLoader}:
             original = loader.get_event
 
-            def counted(loader_self, _original=original):
+            def counted(loader_self, _original=original, _name=loader.__name__):
                 self.events += 1
+                self.by_loader[_name] = self.by_loader.get(_name, 0) + 1
                 return _original(loader_self)
 
             monkeypatch.setattr(loader, "get_event", counted)
@@ -185,7 +189,8 @@ def test_deep_nesting_is_refused_at_the_limit(tmp_path, capsys, monkeypatch):
     assert cli_error(capsys, ["evaluate", str(path)]) == (
         f"{path}: line 1, column {MAX_YAML_DEPTH + 1}: got lists and mappings nested more than {MAX_YAML_DEPTH} "
         f"deep, expected at most {MAX_YAML_DEPTH} levels")
-    assert counter.events <= MAX_YAML_DEPTH + 3  # stream and document start, the levels, the refused one
+    # each parse stops at the refused level: stream and document start, the levels, the refused one
+    assert max(counter.by_loader.values()) <= MAX_YAML_DEPTH + 3
 
 
 def test_nesting_at_the_limit_is_read():
