@@ -38,6 +38,7 @@ from typing import Annotated, Literal
 import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
+from optim.problems.eigenvalues import largest_eigenvalue
 from pydantic import AfterValidator, Field, model_validator
 
 from optim.algorithms import field_error
@@ -50,11 +51,6 @@ N_LEGS = 6
 SINGULAR_CONDITION = np.inf
 #: a matrix with σ_min ≤ SINGULAR_RATIO·σ_max (κ₂ ≥ 1/SINGULAR_RATIO) counts as singular
 SINGULAR_RATIO = 1e-12
-#: sweeps of the Jacobi method in :func:`largest_eigenvalue`: 5 leave up to 5e-9 with clustered eigenvalues,
-#: 6 converge to ≤ 4e-13 relative for every 6×6 tried (BENCHMARKS.md, tests/test_kappa.py)
-JACOBI_SWEEPS = 6
-#: keeps a Jacobi rotation the identity without a branch where a_pq = 0 and a_pp = a_qq (its square is normal)
-_TINY = 1e-150
 
 
 def rotation_zyx(alpha: ca.SX, beta: ca.SX, gamma: ca.SX) -> ca.SX:
@@ -118,62 +114,6 @@ def frobenius_condition(J: ca.SX, J_inv: ca.SX | None = None) -> ca.SX:
     if J_inv is None:
         J_inv = ca.solve(J, ca.SX.eye(n)) if isinstance(J, ca.SX) else ca.inv(J)
     return ca.norm_fro(J) * ca.norm_fro(J_inv) / n
-
-
-def _round_robin_pairs(n: int) -> list[tuple[int, int]]:
-    """The n(n−1)/2 index pairs of one Jacobi sweep, in n−1 rounds of disjoint pairs (round-robin order).
-
-    The rotations of a round touch different rows and columns, so the compiled code can overlap
-    them; the order converges as the cyclic row order does (Luk & Park 1989).
-    """
-    players = list(range(n + n % 2))  # an odd n gets a dummy player, whose pairs are skipped
-    rounds = []
-    for _ in range(len(players) - 1):
-        half = len(players) // 2
-        rounds += [tuple(sorted((players[i], players[-1 - i]))) for i in range(half)]
-        players = [players[0], players[-1], *players[1:-1]]
-    return [(p, q) for p, q in rounds if q < n]
-
-
-def largest_eigenvalue(A: ca.SX, sweeps: int = JACOBI_SWEEPS) -> ca.SX:
-    """λ_max of a symmetric matrix by the Jacobi method: ``sweeps`` sweeps of rotations, then the largest diagonal.
-
-    For the compiled model (an SX graph, no branch): each rotation (p, q) zeroes ``a_pq`` with
-    ``t = sign(h)·a_pq/(|h| + r)``, ``h = (a_qq − a_pp)/2``, ``r = √(h² + a_pq²)`` (the smaller
-    root of t² + 2(h/a_pq)·t − 1 = 0, as Numerical Recipes §11.1 writes it with θ = h/a_pq),
-    ``c = d/√(d² + a_pq²) = d/√(2rd)``, ``s = t·c`` with ``d = |h| + r``; the diagonal moves by
-    ``t·a_pq = sign(h)·(r − |h|)``, which needs no division. Where ``a_pq = 0`` and ``a_pp = a_qq``
-    the tiny terms make the rotation the identity (no ``if_else``; for matrices whose entries are
-    far above 1e-150, as those here). Only the entries on and above the diagonal are read (21 of a
-    6×6). The largest eigenvalue is perfectly conditioned and the rotations are orthogonal, so it
-    comes out to a few ε relative once the sweeps have converged (quadratically; for a 6×6 with
-    clustered eigenvalues 5 sweeps may leave 5e-9, 6 reach ≤ 4e-13, :data:`JACOBI_SWEEPS`).
-    """
-    n = A.shape[0]
-    a = {(i, j): A[i, j] for i in range(n) for j in range(i, n)}
-
-    def key(i: int, j: int) -> tuple[int, int]:
-        return (i, j) if i <= j else (j, i)
-
-    for _ in range(sweeps):
-        for p, q in _round_robin_pairs(n):
-            apq, app, aqq = a[(p, q)], a[(p, p)], a[(q, q)]
-            h = 0.5 * (aqq - app)
-            abs_h = ca.fabs(h)
-            r = ca.sqrt(h * h + apq * apq)
-            d = abs_h + r + _TINY
-            scale = 1.0 / ca.sqrt(2.0 * r * d + _TINY * _TINY)  # d² + a_pq² = 2rd
-            c, s = d * scale, apq * ca.copysign(1.0, h) * scale
-            shift = ca.copysign(r - abs_h, h)
-            for k in range(n):
-                if k not in (p, q):
-                    akp, akq = a[key(k, p)], a[key(k, q)]
-                    a[key(k, p)], a[key(k, q)] = c * akp - s * akq, s * akp + c * akq
-            a[(p, p)], a[(q, q)], a[(p, q)] = app - shift, aqq + shift, 0.0
-    largest = a[(0, 0)]
-    for i in range(1, n):
-        largest = ca.fmax(largest, a[(i, i)])
-    return largest
 
 
 def spectral_condition(J: ca.SX, J_inv: ca.SX) -> ca.SX:

@@ -189,7 +189,12 @@ def attachment_points(x: ca.SX, r_P: ca.SX) -> tuple[ca.SX, ca.SX]:
     return B, P
 
 
-def design_pose_function(spectral: bool = False) -> ca.Function:
+#: the objectives computed from the pose-error outputs ``pose_sigma`` and ``pose_worst``
+ACCURACY_OBJECTIVES = ("rms_position_error_um", "rms_rotation_error_arcsec", "worst_position_error_um",
+                       "worst_rotation_error_arcsec")
+
+
+def design_pose_function(spectral: bool = False, accuracy: bool = True) -> ca.Function:
     """The QTT model of one design at one pose — the single source of its formulas (docs/design.md §3).
 
     Inputs (SI): ``x`` the design by name (:data:`DESIGN`: r_B1, r_B2, h_B, h_PB [m], α1…α6 [rad]);
@@ -203,8 +208,10 @@ def design_pose_function(spectral: bool = False) -> ca.Function:
     ``J_h`` (6×6) the homogenised Jacobian; ``kappa_F`` its Frobenius condition measure;
     ``pose_sigma`` (6) and ``pose_worst`` (6) the r.m.s. and worst-case pose errors [m, rad] from
     actuator errors (Schwab 1992 eq 8–10 through J⁻¹ = (Gᵀ)⁻¹; rotations about the base axes).
+    Without ``accuracy`` the two pose-error outputs are left out (9 % of the compiled model's
+    instructions, for a problem none of whose objectives reads them, :data:`ACCURACY_OBJECTIVES`).
     With ``spectral``, also ``kappa_2``: the 2-norm condition number of J_h from J_h and its inverse
-    (:func:`~optim.problems.platform.spectral_condition`, about 2.4 µs of the compiled model per
+    (:func:`~optim.problems.platform.spectral_condition`, about 0.6 µs of the compiled model per
     design-pose, so built only when the objective is active). It is numeric only: marked not
     differentiable (``is_diff_out``), so that an NLP's derivatives never carry it.
     """
@@ -225,12 +232,17 @@ def design_pose_function(spectral: bool = False) -> ca.Function:
     J_h_inv = ca.solve(J_h, ca.SX.eye(6))
     # J_h = J·diag(1, 1, 1, 1/L, 1/L, 1/L), so J⁻¹ is J_h⁻¹ with its rotational rows divided by L
     J_inv = ca.vertcat(J_h_inv[0:3, :], J_h_inv[3:6, :] / length)
-    outputs = [(lengths / lengths_0).T, forces, J_h, frobenius_condition(J_h, J_h_inv),
-               pose_error_sigma(J_inv, covariance), worst_case_pose_error(J_inv, max_error)]
-    names = ["length_ratio", "forces", "J_h", "kappa_F", "pose_sigma", "pose_worst"]
+    outputs = [(lengths / lengths_0).T, forces, J_h, frobenius_condition(J_h, J_h_inv)]
+    names = ["length_ratio", "forces", "J_h", "kappa_F"]
+    name = "qtt_design_pose"
+    if accuracy:
+        outputs += [pose_error_sigma(J_inv, covariance), worst_case_pose_error(J_inv, max_error)]
+        names += ["pose_sigma", "pose_worst"]
+    else:
+        name += "_no_errors"
     if not spectral:
-        return ca.Function("qtt_design_pose", [x, pose, p], outputs, ["x", "pose", "p"], names)
-    return ca.Function("qtt_design_pose_kappa", [x, pose, p], [*outputs, spectral_condition(J_h, J_h_inv)],
+        return ca.Function(name, [x, pose, p], outputs, ["x", "pose", "p"], names)
+    return ca.Function(f"{name}_kappa", [x, pose, p], [*outputs, spectral_condition(J_h, J_h_inv)],
                        ["x", "pose", "p"], [*names, "kappa_2"], {"is_diff_out": [True] * len(outputs) + [False]})
 
 
@@ -318,8 +330,10 @@ class QTTDimensionalProblem(ModelProblem):
     # -- model -------------------------------------------------------------------------------
 
     def build_point_function(self) -> ca.Function:
-        """The CasADi model of one design at one pose (see :func:`design_pose_function`), with κ₂ if it is active."""
-        return design_pose_function(spectral="max_condition_number" in self.objective_names)
+        """The CasADi model of one design at one pose (see :func:`design_pose_function`), with κ₂ and the pose
+        errors only if an objective needs them."""
+        return design_pose_function(spectral="max_condition_number" in self.objective_names,
+                                    accuracy=any(name in self.objective_names for name in ACCURACY_OBJECTIVES))
 
     @cached_property
     def poses(self) -> NDArray[np.float64]:
@@ -378,11 +392,14 @@ class QTTDimensionalProblem(ModelProblem):
         objectives = {
             "max_leg_force_kN": [push * KN, pull * KN],
             "max_condition_number_frobenius": [raw["kappa_F"]],
-            "rms_position_error_um": [xp.rows(raw["pose_sigma"], position) / UM],
-            "rms_rotation_error_arcsec": [xp.rows(raw["pose_sigma"], rows) * ARCSEC_PER_RAD],
-            "worst_position_error_um": [xp.rows(raw["pose_worst"], position) / UM],
-            "worst_rotation_error_arcsec": [xp.rows(raw["pose_worst"], rows) * ARCSEC_PER_RAD],
         }
+        if "pose_sigma" in raw:  # the model has the pose errors when an accuracy objective is active
+            objectives.update({
+                "rms_position_error_um": [xp.rows(raw["pose_sigma"], position) / UM],
+                "rms_rotation_error_arcsec": [xp.rows(raw["pose_sigma"], rows) * ARCSEC_PER_RAD],
+                "worst_position_error_um": [xp.rows(raw["pose_worst"], position) / UM],
+                "worst_rotation_error_arcsec": [xp.rows(raw["pose_worst"], rows) * ARCSEC_PER_RAD],
+            })
         constraints = {
             "leg_length_min": [1.0 - raw["length_ratio"] / rmin],
             "leg_length_max": [raw["length_ratio"] / rmax - 1.0],

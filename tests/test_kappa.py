@@ -1,7 +1,7 @@
 """The QTT 2-norm condition number κ₂ computed inside the compiled model, against ``numpy.linalg.svd``.
 
-The model computes κ₂ = √(λ_max(J_hᵀJ_h)·λ_max(J_h⁻ᵀJ_h⁻¹)) by two Jacobi eigenvalue
-iterations in its CasADi graph (``optim.problems.platform.spectral_condition``);
+The model computes κ₂ = √(λ_max(J_hᵀJ_h)·λ_max(J_h⁻ᵀJ_h⁻¹)) by two bisections on Householder
+tridiagonal forms in its CasADi graph (``optim.problems.platform.spectral_condition``);
 ``condition_numbers`` (the batched SVD) is the reference. Measured by these tests (numpy 2.4.6,
 CasADi 3.8.2): 15,075 design-poses with κ ≤ 1e5 agree to 1e-10 relative — the worst difference
 is 1.3e-12 over 9,900 random design-poses (at κ ≈ 7.5e3), 1.1e-15 over the 891 of a short run's
@@ -19,13 +19,13 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 import pytest
+from optim.problems.eigenvalues import BISECTION_STEPS, largest_eigenvalue
 from optim.problems.platform import (
     SINGULAR_CONDITION,
     SINGULAR_RATIO,
     checked_condition_numbers,
     condition_numbers,
     frobenius_condition,
-    largest_eigenvalue,
     spectral_condition,
 )
 from optim.problems.qtt import TABLE_3_DESIGN, QTTDimensionalProblem
@@ -38,6 +38,8 @@ RTOL = 1e-10
 #: above this κ the SVD's own error (about κ·ε) approaches RTOL; there both must agree to a few κ·ε
 WELL_DEFINED = 1e5
 EPS = np.finfo(float).eps
+#: the bisection's own bound on λ_max (relative; κ₂ = √(λ₁λ₂) inherits it), and room for rounding
+BISECTION_BOUND = 2.0 ** (1 - BISECTION_STEPS) + 1e-14
 #: the angles that make legs 1 and 4 (and 2 and 3) coincide at 90°: a singular geometry
 SINGULAR_ANGLES = ("alpha_1_deg", "alpha_2_deg", "alpha_4_deg", "alpha_5_deg")
 
@@ -151,9 +153,9 @@ def test_singular_and_non_finite_matrices_follow_the_rule_of_condition_numbers()
 
 
 def test_largest_eigenvalue_of_matrices_with_clustered_singular_values():
-    """JACOBI_SWEEPS sweeps reach λ_max to 1e-12 relative for JᵀJ, J⁻ᵀJ⁻¹ and J⁻¹J⁻ᵀ of 6×6 matrices J whose
-    singular values cluster (two or three of the smallest, or all six, within 1e-16…1 of each other);
-    eigvalsh is the reference. 5 sweeps leave 2.2e-10 on these (5e-9 over 1.2 M such matrices, BENCHMARKS.md)."""
+    """λ_max within the bisection's bound (2^-36) for JᵀJ, J⁻ᵀJ⁻¹ and J⁻¹J⁻ᵀ of 6×6 matrices J whose singular
+    values cluster (two or three of the smallest, or all six, within 1e-16…1 of each other), where Jacobi
+    sweeps converge slowest; eigvalsh is the reference."""
     n = 20_000
     rng = np.random.default_rng(11)
     U, V = (np.linalg.qr(rng.standard_normal((n, 6, 6)))[0] for _ in range(2))
@@ -171,4 +173,4 @@ def test_largest_eigenvalue_of_matrices_with_clustered_singular_values():
     mapped = ca.Function("lmax", [A], [largest_eigenvalue(A)]).map(len(M))
     values = np.array(mapped(ca.DM(np.hstack(list(M))))).ravel()
     reference = np.linalg.eigvalsh(M)[:, -1]
-    assert np.max(np.abs(values - reference) / reference) < 1e-12
+    assert np.max(np.abs(values - reference) / reference) < BISECTION_BOUND

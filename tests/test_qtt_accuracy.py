@@ -51,7 +51,7 @@ def test_correlated_legs_follow_the_covariance_identity():
     """All legs correlated with γ: V = σ²((1 − γ)I + γ11ᵀ), so var = (1 − γ)·var₀ + γ·(J⁻¹1)²σ² at every pose."""
     gamma = 0.9
     all_legs = {"actuators": [1, 2, 3, 4, 5, 6], "gamma": gamma}
-    grouped = QTTDimensionalProblem({"actuator_correlation_groups": [all_legs]})
+    grouped = QTTDimensionalProblem({"actuator_correlation_groups": [all_legs]}, objectives=ACCURACY)
     raw = grouped.evaluate_points(X_TABLE3)
     sigma0, _ = independent_errors(grouped, 10.0, 30.0)
     L = grouped.characteristic_length_m
