@@ -1,11 +1,20 @@
 """Checkpoints of a running solver, so that a killed run can be resumed exactly.
 
-One file per run directory, ``checkpoint.pkl``, written atomically (temporary name, rename)
-whenever a solver saves, removed when the run completes. Its layout (:data:`MAGIC`)::
+Two files per run directory, removed when the run completes:
 
-    optim checkpoint 3
-    {"versions": {...}, "states_sha256": "..."}      one line of JSON
-    <pickle of the solver states>
+- ``checkpoint.pkl``, the solver states, rewritten atomically (temporary name, rename) whenever a
+  solver saves. Its layout (:data:`MAGIC`)::
+
+      optim checkpoint 3
+      {"versions": {...}, "states_sha256": "...", "journal": {"bytes": n, "sha256": "..."}}   one line of JSON
+      <pickle of the solver states>
+
+- ``checkpoint.journal`` (:data:`JOURNAL`), what grows with the run — a population algorithm's
+  history row and front of every generation — appended, never rewritten: one JSON line
+  ``[key, record]`` per record. The states' header records the length and SHA-256 of the journal
+  as it stood when they were saved; records written after that (by a run killed before its next
+  save) are cut off on resume. So a save costs the same at generation 2,800 as at 200: the states
+  (population, random state) plus the records since the last save.
 
 The states are a pickle of the run's own objects (pymoo's algorithm with its random state, the
 NLP's solved steps), and unpickling runs code: only checkpoints this tool wrote may be loaded
@@ -29,6 +38,7 @@ import os
 import pickle
 import platform
 import signal
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -36,6 +46,8 @@ from optim.atomic import atomic_write_bytes
 from optim.errors import InputError
 
 CHECKPOINT = "checkpoint.pkl"
+#: the append-only part of a checkpoint, beside it (see the module docstring)
+JOURNAL = "checkpoint.journal"
 #: the first line of a checkpoint file (format 3: a JSON header line, then the pickled states)
 MAGIC = b"optim checkpoint 3\n"
 #: the distribution whose version is the project's own
@@ -71,9 +83,11 @@ def _listed(items: list[str]) -> str:
     return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
 
-def encode(versions: dict[str, str], states: bytes) -> bytes:
-    """The bytes of a checkpoint file holding the pickled ``states`` (see the module docstring)."""
-    header = {"versions": versions, "states_sha256": hashlib.sha256(states).hexdigest()}
+def encode(versions: dict[str, str], states: bytes, journal: dict[str, Any] | None = None) -> bytes:
+    """The bytes of a checkpoint file holding the pickled ``states`` and the journal's length and hash."""
+    header: dict[str, Any] = {"versions": versions, "states_sha256": hashlib.sha256(states).hexdigest()}
+    if journal is not None:
+        header["journal"] = journal
     return MAGIC + json.dumps(header, sort_keys=True).encode() + b"\n" + states
 
 
@@ -115,14 +129,41 @@ class Checkpoint:
         self._data: dict[str, Any] | None = {}
         self._states: bytes | None = None
         self._current: dict[str, str] | None = None
+        self._records: dict[str, list[Any]] = {}
+        self._journal_bytes = 0  # the length of the journal the states refer to
+        self._journal_hash = hashlib.sha256()
         if self.path is not None and self.path.is_file():
             try:
                 header, self._states = decode(self.path.read_bytes())
+                self._read_journal(header.get("journal"))
             except ValueError as exc:
                 raise InputError(f"{self.path}: refused: {exc}; start the run again") from None
             self.exists = True
             self.versions = {str(k): str(v) for k, v in header["versions"].items()}
             self._data = None
+
+    @property
+    def journal_path(self) -> Path | None:
+        return None if self.path is None else self.path.with_name(JOURNAL)
+
+    def _read_journal(self, recorded: Any) -> None:
+        """The journal's records up to the length the states' header records, checked against its hash."""
+        if recorded is None:  # written before the journal existed: everything is in the states
+            return
+        if not (isinstance(recorded, dict) and isinstance(recorded.get("bytes"), int)):
+            raise ValueError("its header is damaged (truncated or edited)")
+        try:
+            with self.journal_path.open("rb") as handle:
+                data = handle.read(recorded["bytes"])
+        except OSError:
+            data = b""
+        if len(data) != recorded["bytes"] or hashlib.sha256(data).hexdigest() != recorded.get("sha256"):
+            raise ValueError(f"its journal {JOURNAL} is missing, shorter or other than the checkpoint records")
+        for line in data.splitlines():
+            key, record = json.loads(line)
+            self._records.setdefault(key, []).append(record)
+        self._journal_bytes = len(data)
+        self._journal_hash.update(data)
 
     @property
     def data(self) -> dict[str, Any]:
@@ -143,24 +184,51 @@ class Checkpoint:
     def get(self, key: str, default: Any = None) -> Any:
         return self.data.get(key, default)
 
-    def put(self, key: str, value: Any) -> None:
-        """Store one solver's state and write the file atomically (a no-op without a path).
+    def records(self, key: str) -> list[Any]:
+        """The journal records of ``key`` that the saved states account for (empty without a checkpoint)."""
+        return list(self._records.get(key, []))
 
-        The file records the versions of this process: after a forced resume, those that wrote
-        the states it now holds.
+    def put(self, key: str, value: Any, records: Sequence[Any] = ()) -> None:
+        """Store one solver's state, after appending its new journal ``records`` (a no-op without a path).
+
+        ``records`` are JSON values (floats round-trip exactly), appended to the journal and synced
+        before the states are written atomically with the journal's new length and hash: a run
+        killed in between resumes from the previous states and drops the records beyond them. The
+        file records the versions of this process: after a forced resume, those that wrote the
+        states it now holds.
         """
         self.data[key] = value
         if self.path is None:
             return
         if self._current is None:
             self._current = library_versions()
+        if records:
+            self._append(key, records)
         states = pickle.dumps(self.data, protocol=pickle.HIGHEST_PROTOCOL)
-        atomic_write_bytes(self.path, encode(self._current, states))
+        journal = {"bytes": self._journal_bytes, "sha256": self._journal_hash.hexdigest()}
+        atomic_write_bytes(self.path, encode(self._current, states, journal))
         inject_fault("after_checkpoint")
+
+    def _append(self, key: str, records: Sequence[Any]) -> None:
+        data = b"".join(json.dumps([key, record], separators=(",", ":")).encode() + b"\n" for record in records)
+        try:
+            with self.journal_path.open("ab") as handle:
+                handle.truncate(self._journal_bytes)  # the records of a killed run beyond its last saved states
+                handle.write(data)
+                handle.flush()
+                os.fsync(handle.fileno())
+        except OSError as exc:  # a write error on an open file names none; the run's message names it
+            if exc.filename is not None:
+                raise
+            raise type(exc)(exc.errno, exc.strerror, str(self.journal_path)) from None
+        self._journal_bytes += len(data)
+        self._journal_hash.update(data)
+        inject_fault("after_journal")
 
     def remove(self) -> None:
         if self.path is not None:
             self.path.unlink(missing_ok=True)
+            self.journal_path.unlink(missing_ok=True)
 
     def version_difference(self) -> str | None:
         """Why resuming from this file would not give the uninterrupted run, or None if it would.

@@ -24,7 +24,7 @@ import yaml
 from helpers import QTT_CONFIG, SHORT_RUN, cli_error, optim_child
 
 from optim.atomic import atomic_write_text
-from optim.checkpoint import CHECKPOINT, MAGIC, decode
+from optim.checkpoint import CHECKPOINT, JOURNAL, MAGIC, decode
 from optim.cli import main
 from optim.config import load_config
 from optim.errors import EXIT_RUN_FAILED
@@ -73,21 +73,25 @@ def _limited_child(*args: str, max_file_bytes: int) -> subprocess.CompletedProce
                           timeout=300, preexec_fn=limit)
 
 
-def test_a_write_refused_mid_run_stops_it_keeping_the_last_checkpoint(tmp_path, uninterrupted):
-    """The checkpoint grows with the run (about 20 kB at generation 5, 24 kB at 20): a 22 kB limit lets the first
-    checkpoints through and refuses a later one (EFBIG, as ENOSPC on a full disk)."""
-    optim_child("evaluate", QTT_CONFIG)  # the compiled model is cached before the limit applies
+def test_a_write_refused_mid_run_stops_it_keeping_the_last_checkpoint(tmp_path):
+    """The checkpoint's states stay at about 19 kB while its journal grows (about 0.4 kB a generation): a 26 kB
+    limit lets the first checkpoints through and refuses a later append (EFBIG, as ENOSPC on a full disk)."""
+    longer = [*SHORT_RUN, "--set", "algorithm.termination.n_gen=80"]
+    reference = tmp_path / "reference"
+    assert optim_child("run", QTT_CONFIG, "--out", str(reference), "--quiet", *longer).returncode == 0
+    assert (reference / "history.csv").read_text().count("\n") == 81
     out = tmp_path / "run"
-    stopped = _limited_child("run", QTT_CONFIG, "--out", str(out), "--quiet", *SHORT_RUN, max_file_bytes=22_000)
+    stopped = _limited_child("run", QTT_CONFIG, "--out", str(out), "--quiet", *longer, max_file_bytes=26_000)
     assert stopped.returncode == EXIT_RUN_FAILED and stopped.stdout == ""
     assert stopped.stderr.splitlines() == [
-        f"error: {out / CHECKPOINT}: File too large (EFBIG); the run stopped; {out / CHECKPOINT} keeps its last "
+        f"error: {out / JOURNAL}: File too large (EFBIG); the run stopped; {out / CHECKPOINT} keeps its last "
         f"saved state: once the cause is mended, `optim run --resume {out}` continues it"]
     assert not (out / "run.json").exists() and not [p for p in out.iterdir() if ".tmp" in p.name]
+    assert (out / CHECKPOINT).stat().st_size < 26_000 <= (out / JOURNAL).stat().st_size + 2_000
     resumed = optim_child("run", "--resume", str(out), "--quiet")
     assert resumed.returncode == 0, resumed.stderr
     for name in ("pareto.csv", "history.csv"):
-        assert (out / name).read_bytes() == (uninterrupted / name).read_bytes(), name
+        assert (out / name).read_bytes() == (reference / name).read_bytes(), name
 
 
 class _Planted:

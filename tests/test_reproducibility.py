@@ -104,9 +104,9 @@ def raw_checkpoint(run_dir: Path) -> tuple[dict, bytes]:
     return decode((run_dir / CHECKPOINT).read_bytes())
 
 
-def write_raw_checkpoint(run_dir: Path, versions: dict, states: bytes) -> None:
-    """A checkpoint as a process with ``versions`` would have written it (its hash recorded)."""
-    (run_dir / CHECKPOINT).write_bytes(encode(versions, states))
+def write_raw_checkpoint(run_dir: Path, versions: dict, states: bytes, journal: dict | None) -> None:
+    """A checkpoint as a process with ``versions`` would have written it (its hash and journal recorded)."""
+    (run_dir / CHECKPOINT).write_bytes(encode(versions, states, journal))
 
 
 def test_a_checkpoint_records_the_versions(killed_once):
@@ -122,7 +122,7 @@ def test_a_checkpoint_records_the_versions(killed_once):
 
 def test_resume_under_another_pymoo_is_refused_and_force_resumes(killed, uninterrupted, capsys):
     header, states = raw_checkpoint(killed)
-    write_raw_checkpoint(killed, {**header["versions"], "pymoo": OTHER_PYMOO}, states)
+    write_raw_checkpoint(killed, {**header["versions"], "pymoo": OTHER_PYMOO}, states, header["journal"])
     before = (killed / CHECKPOINT).read_bytes()
 
     difference = (f"the checkpoint was written with pymoo {OTHER_PYMOO}, this is pymoo {pymoo.__version__}; "

@@ -18,6 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.mark.parametrize("stage", [
     "after_checkpoint:1",     # right after the first checkpoint (generation 5)
     "after_checkpoint:3",     # after the third (generation 15)
+    "after_journal:2",        # generations 6-10 appended to the journal, their state not yet saved
     "mid_generation:13",      # inside generation 13, between two checkpoints
     "between_result_files",   # the run finished: pareto.csv written, history.csv and run.json not
 ])
@@ -80,3 +81,27 @@ def test_run_json_counts_infeasible_evaluations_by_reason(uninterrupted):
     assert set(report["violating"]) <= {"leg_length_min", "leg_length_max", "conditioning", "r_B1_le_r_B2",
                                         "h_B_le_h_PB", "alpha_4_le_alpha_3", "model_not_evaluable"}
     assert sum(report["violating"].values()) > 0  # random initial designs break the orderings
+
+
+def test_a_checkpoint_save_does_not_grow_with_the_run(tmp_path):
+    """The states (population, random state) are rewritten at each save; the history rows and fronts are appended
+    to the journal, one line a generation. The states vary with the size of the population's front (pymoo's
+    ``opt``), not with the generation: at 120 generations they are not 6 times those at 20, the journal is."""
+    from optim.assembly import assemble
+    from optim.checkpoint import CHECKPOINT, JOURNAL, Checkpoint
+    from optim.solvers.nsga2 import solve_population
+
+    sizes = {}
+    for generations in (20, 120):
+        loaded = assemble(QTT, ["algorithm.pop_size=20", f"algorithm.termination.n_gen={generations}",
+                                "algorithm.checkpoint_every=10"])
+        directory = tmp_path / str(generations)
+        directory.mkdir()
+        checkpoint = Checkpoint(directory / CHECKPOINT)
+        result = solve_population(loaded.problem, loaded.config.algorithm, checkpoint=checkpoint)
+        sizes[generations] = (directory / CHECKPOINT).stat().st_size, (directory / JOURNAL).stat().st_size
+        journal = (directory / JOURNAL).read_bytes().splitlines()
+        assert len(journal) == generations == len(result.history)
+        rows = [record["row"] for record in Checkpoint(directory / CHECKPOINT).records("nsga2")]
+        assert rows == [{k: v for k, v in row.items() if k != "hypervolume"} for row in result.history]
+    assert sizes[120][0] < 1.5 * sizes[20][0] and sizes[120][1] > 5 * sizes[20][1], sizes

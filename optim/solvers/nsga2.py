@@ -17,6 +17,7 @@ returns the feasible non-dominated designs of its last population, re-evaluated.
 
 from __future__ import annotations
 
+import base64
 import importlib
 import io
 import pickle
@@ -45,6 +46,7 @@ from optim.algorithms import (
     check_objectives,
 )
 from optim.checkpoint import Checkpoint, inject_fault
+from optim.errors import InputError
 from optim.indicators import bounded_hypervolume, bounded_reference
 from optim.pareto import non_dominated_mask, normalised_hypervolume, reference_point, sense_signs
 from optim.problem import Problem
@@ -211,19 +213,44 @@ class _StatePickler(pickle.Pickler):
         return NotImplemented
 
 
-def _save_state(checkpoint: Checkpoint, algorithm, adapter: PymooAdapter, history, fronts) -> None:
-    """The whole algorithm (population, random state, counters) without the problem it points at."""
+def _save_state(checkpoint: Checkpoint, algorithm, adapter: PymooAdapter, history, fronts, saved: int) -> None:
+    """The whole algorithm (population, random state, counters) without the problem it points at; the
+    generations after the first ``saved`` go to the checkpoint's journal (history row and front), so that
+    what a save writes does not grow with the run."""
     algorithm.problem = None
     buffer = io.BytesIO()
     try:
         _StatePickler(buffer, protocol=pickle.HIGHEST_PROTOCOL).dump(algorithm)
     finally:
         algorithm.problem = adapter
+    records = [{"row": row, "front": _front_text(front)} for row, front in zip(history[saved:], fronts[saved:],
+                                                                                 strict=True)]
     checkpoint.put(CHECKPOINT_KEY, {
-        "algorithm": buffer.getvalue(), "history": list(history), "fronts": list(fronts),
+        "algorithm": buffer.getvalue(), "generations": len(history),
         "n_evaluated": adapter.n_evaluated, "evaluation_seconds": adapter.evaluation_seconds,
         "infeasible": dict(adapter.infeasible),
-    })
+    }, records)
+
+
+def _saved_generations(checkpoint: Checkpoint, state: dict, n_obj: int) -> tuple[list[dict], list[np.ndarray]]:
+    """The history rows and fronts of the generations a saved state accounts for (from the journal; a state
+    saved before the journal existed holds them itself)."""
+    if "history" in state:
+        return list(state["history"]), list(state["fronts"])
+    records = checkpoint.records(CHECKPOINT_KEY)[:state["generations"]]
+    if len(records) < state["generations"]:  # the journal is hash-checked: only a hand-made header gets here
+        raise InputError(f"{checkpoint.path}: refused: its journal holds {len(records)} of the "
+                         f"{state['generations']} generations it saved; start the run again")
+    return [record["row"] for record in records], [_front_array(record["front"], n_obj) for record in records]
+
+
+def _front_text(front: np.ndarray) -> str:
+    """A front's float64 values, exactly, as base64 text for the journal (10× faster than JSON's decimal floats)."""
+    return base64.b64encode(np.ascontiguousarray(front, dtype="<f8").tobytes()).decode("ascii")
+
+
+def _front_array(text: str, n_obj: int) -> np.ndarray:
+    return np.frombuffer(base64.b64decode(text), dtype="<f8").astype(float).reshape(-1, n_obj)
 
 
 def _hypervolume_record(problem: Problem, history: list[dict[str, float]], fronts: list[np.ndarray],
@@ -284,7 +311,7 @@ def solve_population(problem: Problem, settings: PopulationSettings, progress: P
     if state is not None:
         algorithm = pickle.loads(state["algorithm"])  # noqa: S301 - the run's own checkpoint
         algorithm.problem = adapter
-        history, fronts = list(state["history"]), list(state["fronts"])
+        history, fronts = _saved_generations(checkpoint, state, problem.n_obj)
         adapter.n_evaluated, adapter.evaluation_seconds = state["n_evaluated"], state["evaluation_seconds"]
         adapter.infeasible.update(state["infeasible"])
     else:
@@ -293,6 +320,7 @@ def solve_population(problem: Problem, settings: PopulationSettings, progress: P
             "n_eval", settings.termination.n_eval)
         algorithm.setup(adapter, termination=termination, seed=settings.seed, verbose=False)
 
+    saved = len(history)  # the generations the checkpoint holds
     partial = False
     start = time.perf_counter()
     try:
@@ -318,7 +346,8 @@ def solve_population(problem: Problem, settings: PopulationSettings, progress: P
                 )
             history.append(row)
             if settings.checkpoint_every and row["generation"] % settings.checkpoint_every == 0:
-                _save_state(checkpoint, algorithm, adapter, history, fronts)
+                _save_state(checkpoint, algorithm, adapter, history, fronts, saved)
+                saved = len(history)
             if progress is not None:
                 progress(Progress("generation", row["generation"], dict(row),
                                   _progress_line(problem, row, settings.termination.n_gen)))
@@ -360,7 +389,8 @@ def solve_population(problem: Problem, settings: PopulationSettings, progress: P
         extra={
             **hypervolume,
             "infeasible_evaluations": adapter.infeasible_report(),
-            "resumed_from_generation": len(state["history"]) if state is not None else None,
+            "resumed_from_generation": state.get("generations", len(state.get("history", []))) if state is not None
+                                       else None,
             **({"reference_directions": int(len(algorithm.ref_dirs))} if hasattr(algorithm, "ref_dirs") else {}),
         },
     )
