@@ -29,6 +29,7 @@ import numpy as np
 from pymoo.algorithms.moo.moead import ParallelMOEAD
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.algorithm import Algorithm
+from pymoo.core.duplicate import DefaultDuplicateElimination
 from pymoo.operators.crossover.sbx import SBX
 from pymoo.operators.mutation.pm import PM
 from pymoo.operators.sampling.rnd import FloatRandomSampling
@@ -60,6 +61,25 @@ LABELS = {"nsga2": "NSGA-II", "nsga3": "NSGA-III", "agemoea": "AGE-MOEA", "smsem
 #: that a run checkpointed by an earlier version still resumes)
 CHECKPOINT_KEY = "nsga2"
 
+def population_rows(pop, name: str) -> np.ndarray:
+    """``pop.get(name)`` for ``X``, ``F`` or ``G``, read from each individual's attribute directly.
+
+    pymoo's ``Population.get`` goes through ``Individual.get``, two attribute lookups and a list per
+    individual; duplicate elimination asks for the designs of the offspring and the population
+    several times a generation, and this loop three times more. The values are the same arrays.
+    """
+    return np.array([getattr(individual, name) for individual in pop])
+
+
+def design_rows(pop) -> np.ndarray:
+    """The designs of a population as rows: pymoo's duplicate elimination's ``func`` (its default is pop.get("X"))."""
+    return population_rows(pop, "X")
+
+
+def _duplicate_elimination(eliminate: bool):
+    return DefaultDuplicateElimination(func=design_rows) if eliminate else False
+
+
 def build_algorithm(settings: PopulationSettings, n_obj: int) -> Algorithm:
     """The pymoo algorithm ``settings.name`` with the configured operators (defaults are pymoo's)."""
     sampling = FloatRandomSampling()
@@ -70,7 +90,7 @@ def build_algorithm(settings: PopulationSettings, n_obj: int) -> Algorithm:
         if settings.n_offsprings is not None:
             kwargs["n_offsprings"] = settings.n_offsprings
         return NSGA2(pop_size=settings.pop_size, sampling=sampling, crossover=crossover, mutation=mutation,
-                     eliminate_duplicates=settings.eliminate_duplicates, **kwargs)
+                     eliminate_duplicates=_duplicate_elimination(settings.eliminate_duplicates), **kwargs)
     if isinstance(settings, MOEADSettings):
         return ConstrainedMOEAD(
             reference_directions(settings.reference_directions, n_obj), n_neighbors=settings.neighbour_count(n_obj),
@@ -78,7 +98,8 @@ def build_algorithm(settings: PopulationSettings, n_obj: int) -> Algorithm:
             sampling=sampling, crossover=crossover, mutation=mutation,
         )
     common = {"sampling": sampling, "crossover": crossover, "mutation": mutation,
-              "eliminate_duplicates": settings.eliminate_duplicates, "n_offsprings": settings.n_offsprings}
+              "eliminate_duplicates": _duplicate_elimination(settings.eliminate_duplicates),
+              "n_offsprings": settings.n_offsprings}
     if isinstance(settings, NSGA3Settings):
         from pymoo.algorithms.moo.nsga3 import NSGA3
         from pymoo.operators.selection.tournament import TournamentSelection
@@ -216,7 +237,9 @@ class _StatePickler(pickle.Pickler):
 def _save_state(checkpoint: Checkpoint, algorithm, adapter: PymooAdapter, history, fronts, saved: int) -> None:
     """The whole algorithm (population, random state, counters) without the problem it points at; the
     generations after the first ``saved`` go to the checkpoint's journal (history row and front), so that
-    what a save writes does not grow with the run."""
+    what a save writes does not grow with the run. Nothing is pickled for a run without a checkpoint file."""
+    if checkpoint.path is None:
+        return
     algorithm.problem = None
     buffer = io.BytesIO()
     try:
@@ -329,8 +352,8 @@ def solve_population(problem: Problem, settings: PopulationSettings, progress: P
             inject_fault("mid_generation")
             algorithm.next()
             pop = algorithm.pop
-            X, F = pop.get("X"), pop.get("F")
-            G = pop.get("G") if problem.n_constr else np.zeros((len(X), 0))
+            X, F = population_rows(pop, "X"), population_rows(pop, "F")
+            G = population_rows(pop, "G") if problem.n_constr else np.zeros((len(X), 0))
             _, front_F, n_feasible = _feasible_front(X, F, G)
             fronts.append(front_F)
             row: dict[str, float] = {
@@ -357,9 +380,9 @@ def solve_population(problem: Problem, settings: PopulationSettings, progress: P
 
     if algorithm.pop is not None:
         pop = algorithm.pop
-        X = pop.get("X")
-        G = pop.get("G") if problem.n_constr else np.zeros((len(X), 0))
-        front_X, _, _ = _feasible_front(X, pop.get("F"), G)
+        X = population_rows(pop, "X")
+        G = population_rows(pop, "G") if problem.n_constr else np.zeros((len(X), 0))
+        front_X, _, _ = _feasible_front(X, population_rows(pop, "F"), G)
     else:
         front_X = np.zeros((0, problem.n_var))
     order = np.lexsort(front_X.T[::-1]) if len(front_X) else np.zeros(0, dtype=int)
