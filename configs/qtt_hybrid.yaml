@@ -1,5 +1,5 @@
-# QTT dimensional design: NSGA-II explores, then IPOPT polishes every front point (minimise each
-# objective in turn with the other held at or below the point's value). Same model and objectives
+# QTT dimensional design: NSGA-II explores, then IPOPT polishes 16 points spread along its front
+# (minimise each objective in turn with the other held at or below the point's value). Same model and objectives
 # as configs/qtt_nlp.yaml (the smooth Frobenius condition measure). run.json records the
 # hypervolume before and after polishing against one reference point; polish.csv has every solve.
 #   python -m optim run configs/qtt_hybrid.yaml
@@ -33,14 +33,19 @@ problem:
 
 algorithm:
   name: hybrid
-  pop_size: 40                # the front (≤ pop_size points) is polished point by point
+  pop_size: 40                # the front has ≤ pop_size points (38 here)
   termination: {n_gen: 100}
   seed: 1
+  polish_points: 16           # polish 16 of the front's points, spread along it: hypervolume 0.8799 in 4.7 s on two
+                              # cores; every point (null) gives 0.8842 in 9.1 s; NSGA-II 100 × 800 gives 0.8754 in
+                              # 7.5 s (optim bench, BENCHMARKS.md)
   polish:
     tol: 1.0e-8
     max_iter: 200
     feasibility_margin: 1.0e-7
-    options: {}
+    options: {mu_init: 1.0e-4}  # each start is a feasible front point already: a small first barrier parameter
+                                # takes 16 iterations per solve instead of 28, to the same optima (hypervolume
+                                # 0.884248 for both when every point is polished)
     compile_derivatives: true # IPOPT's Hessian and Jacobian as cached C (shared with qtt_nlp.yaml's): the same front to
                               # the bit, 16-18 s instead of 40-53 s; the first run compiles for about 25 s
 

@@ -391,6 +391,10 @@ class HybridSettings(NSGA2Options):
         default=None, description="the population algorithm whose front is polished; null = NSGA-II with the keys "
                                   "at this level")
     polish: IpoptSettings = Field(default_factory=IpoptSettings)
+    polish_points: Int | None = Field(
+        default=None, ge=1, le=100_000,
+        description="front points polished, spread evenly along the front in its first objective (its two ends "
+                    "included); null = every point")
 
     @model_validator(mode="before")
     @classmethod

@@ -273,6 +273,55 @@ def bench_run() -> list[str]:
             f"solver {t['solver'] / wall:.0%}, I/O {t['io'] / wall:.1%}, other {other:.0%}"]
 
 
+def example_config(name: str, **replace: Any) -> dict[str, Any]:
+    """The packaged example ``name`` as a config mapping, with top-level sections replaced (e.g. ``algorithm``)."""
+    from optim.config import read_yaml
+    from optim.examples import example_path
+
+    return {**read_yaml(example_path(name).read_text(encoding="utf-8")), **replace}
+
+
+def bench_solvers() -> list[str]:
+    """Time to front on force + Frobenius κ (the problem and hypervolume bounds of qtt_hybrid.yaml and qtt_nlp.yaml):
+    NSGA-II 100 × 800 generations, the hybrid and the NLP as their packaged configs set them.
+
+    Each is solved once in this process, after a small hybrid that builds IPOPT's compiled
+    derivatives if they are not cached yet (the hybrid and the NLP share them); the wall time of
+    each solve and the hypervolume of its front under the configs' bounds are reported, and the
+    hybrid's and the NLP's time against NSGA-II's.
+    """
+    from optim.assembly import assemble_loaded
+    from optim.config import validate_config
+    from optim.indicators import bounded_hypervolume
+    from optim.runner import run_in_memory
+
+    hybrid = example_config("qtt_hybrid.yaml")
+    runs = {
+        "NSGA-II 100 × 800 gen": example_config("qtt_hybrid.yaml", algorithm={
+            "name": "nsga2", "pop_size": 100, "termination": {"n_gen": 800}, "seed": 1}),
+        "hybrid (qtt_hybrid.yaml)": hybrid,
+        "NLP (qtt_nlp.yaml)": example_config("qtt_nlp.yaml"),
+    }
+    warm_up = {**hybrid, "algorithm": {**hybrid["algorithm"], "pop_size": 10, "termination": {"n_gen": 2},
+                                       "polish_points": 1}}
+    run_in_memory(assemble_loaded(validate_config(warm_up, "<bench warm-up>")))
+    walls, volumes = {}, {}
+    for label, raw in runs.items():
+        loaded = assemble_loaded(validate_config(raw, f"<bench {label}>"))
+        start = time.perf_counter()
+        result, _, _ = run_in_memory(loaded)
+        walls[label] = time.perf_counter() - start
+        ideal, nadir = loaded.problem.minimised_hypervolume_bounds()
+        volumes[label] = bounded_hypervolume(result.F * [1 if o.sense == "min" else -1 for o in
+                                                         loaded.problem.objectives], ideal, nadir)
+    baseline = "NSGA-II 100 × 800 gen"
+    lines = []
+    for label in runs:
+        against = "" if label == baseline else f"; {walls[baseline] / walls[label]:.2f}× less time than NSGA-II"
+        lines.append(f"solvers qtt    {label:<28} {walls[label]:>6.1f} s, hypervolume {volumes[label]:.4f}{against}")
+    return lines
+
+
 def bench_scaling() -> list[str]:
     """Throughput and peak memory against population size and workspace samples (QTT)."""
     from optim.problems.qtt import QTTDimensionalProblem
@@ -376,6 +425,7 @@ def run_benchmarks(selected: str | None = None, full: bool = True, echo: Callabl
     if full and selected in (None, "qtt"):
         emit(bench_run())
         emit(bench_run_against_peer())
+        emit(bench_solvers())
         emit(bench_scaling())
         emit(bench_sweeps())
     return lines

@@ -275,6 +275,29 @@ def test_hybrid_hypervolume_is_at_least_nsga2s(tmp_path):
     assert set(polish.columns) >= {"return_status", "improved", "start_max_leg_force_kN"}
 
 
+def test_polished_points_spread_along_the_first_objective_with_both_ends():
+    from optim.solvers.hybrid import polished_points
+
+    first = np.array([5.0, 1.0, 9.0, 3.0, 7.0, 2.0, 8.0])  # in order of value: indices 1, 5, 3, 0, 4, 6, 2
+    assert list(polished_points(first, 3)) == [0, 1, 2]  # the lowest (1.0), the middle (5.0), the highest (9.0)
+    assert list(polished_points(first, 4)) == [1, 2, 3, 4]  # ranks 0, 2, 4, 6: 1.0, 3.0, 7.0, 9.0
+    np.testing.assert_array_equal(polished_points(first, None), np.arange(7))
+    np.testing.assert_array_equal(polished_points(first, 7), np.arange(7))
+    np.testing.assert_array_equal(polished_points(first, 100), np.arange(7))
+    assert list(polished_points(first, 1)) == [1]
+
+
+def test_hybrid_polishes_only_polish_points_of_the_front(tmp_path):
+    """polish_points = 3: six IPOPT solves from three of the front's points."""
+    info = run("qtt_hybrid.yaml", tmp_path / "hybrid", "algorithm.pop_size=12", "algorithm.termination.n_gen=8",
+               "algorithm.polish_points=3")
+    polish = pd.read_csv(tmp_path / "hybrid" / "polish.csv")
+    assert info["front_size_nsga2"] > 3 and info["points_polished"] == 3 and len(polish) == 6
+    starts = polish.groupby("front_point")["start_max_leg_force_kN"].first()
+    assert len(starts) == 3
+    assert info["hypervolume_polished"] >= info["hypervolume_nsga2"]
+
+
 def test_nlp_refuses_a_non_smooth_objective(capsys):
     """The 2-norm condition number is not differentiable: the error names its smooth form."""
     code = main(["run", str(ROOT / "configs" / "qtt_nlp.yaml"), "--set",

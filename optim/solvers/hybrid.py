@@ -34,6 +34,16 @@ def dominates_clearly(a: np.ndarray, b: np.ndarray, tolerance: float = IMPROVEME
     return bool(np.all(a <= b + tolerance * scale) and np.any(a < b - tolerance * scale))
 
 
+def polished_points(first_objective: np.ndarray, count: int | None) -> np.ndarray:
+    """Indices of the front points to polish: ``count`` of them spread evenly in the order of the first objective
+    (both ends included), in index order; every point when ``count`` is None or not smaller than the front."""
+    n = len(first_objective)
+    if count is None or count >= n:
+        return np.arange(n)
+    order = np.argsort(first_objective, kind="stable")
+    return np.sort(order[np.unique(np.round(np.linspace(0, n - 1, count)).astype(int))])
+
+
 def solve_hybrid(problem: Problem, settings: HybridSettings, progress: ProgressCallback | None = None,
                  verbose: bool = False, checkpoint: Checkpoint | None = None) -> Result:
     """The start algorithm, then IPOPT from each front point (see the module docstring); resumable."""
@@ -54,8 +64,10 @@ def solve_hybrid(problem: Problem, settings: HybridSettings, progress: ProgressC
     seconds = evaluation = 0.0
     calls = 0
     partial = False
+    chosen = polished_points(first.F[:, 0] * signs[0], settings.polish_points)
     try:
-        for p, (x_p, F_p) in enumerate(zip(first.X, first.F, strict=True)):
+        for p in chosen:
+            x_p, F_p = first.X[p], first.F[p]
             start_min = F_p * signs
             for k in range(problem.n_obj):
                 others = [j for j in range(problem.n_obj) if j != k]
@@ -101,8 +113,10 @@ def solve_hybrid(problem: Problem, settings: HybridSettings, progress: ProgressC
         hv_before = normalised_hypervolume(before, ideal, reference)
         hv_after = normalised_hypervolume(after, ideal, reference)
     converged = sum(1 for r in rows if r["success"])
-    message = (f"{label} front of {len(first.X)} polished by {len(rows)} IPOPT solves ({converged} converged); "
-               f"{int(improved.sum())} of {len(first.X)} points improved; hypervolume {hv_before:.6f} → {hv_after:.6f}")
+    polished = f"{len(chosen)} of its points" if len(chosen) < len(first.X) else "every point"
+    message = (f"{label} front of {len(first.X)}, {polished} polished by {len(rows)} IPOPT solves ({converged} "
+               f"converged); {int(improved.sum())} of {len(chosen)} points improved; hypervolume {hv_before:.6f} → "
+               f"{hv_after:.6f}")
     return Result(
         X=X, F=F, G=G, history=first.history, success=not partial, status="interrupted" if partial else "completed",
         message=message, n_eval=first.n_eval + calls, n_gen=first.n_gen, partial=partial,
@@ -120,8 +134,9 @@ def solve_hybrid(problem: Problem, settings: HybridSettings, progress: ProgressC
             "hypervolume_comparison_reference_point": (reference * signs).tolist(),
             "hypervolume_comparison_ideal_point": (ideal * signs).tolist(),
             f"front_size_{start.name}": int(len(first.X)),
+            "points_polished": int(len(chosen)),
             "points_improved": int(improved.sum()),
-            "fraction_improved": float(improved.mean()),
+            "fraction_improved": float(improved[chosen].mean()) if len(chosen) else 0.0,
             "polish_solves": len(rows),
             "polish_converged": converged,
         },
