@@ -362,27 +362,36 @@ def peak_rss_mib(workspace: Mapping[str, object], n_designs: int = 100) -> float
 
 
 def bench_sweeps() -> list[str]:
-    """Throughput of a 4-case sweep of the default QTT run with 1 and 2 workers, local pool and Dask."""
-    import yaml
+    """The packaged sweep ``sweeps/qtt_seeds.yaml`` (6 cases of 0.4-1 s) with 1 and 2 workers: the local process pool,
+    the same with one model thread per worker (``OPTIM_THREADS=1``: the processes' own scaling; by default a
+    single worker evaluates on every core), and a Dask LocalCluster."""
+    import os
 
+    from optim.examples import example_path
     from optim.sweep import run_sweep
 
+    sweep = example_path("sweeps/qtt_seeds.yaml")
+    variants = (("local", None), ("local", "1"), ("dask", None))
+    labels = {("local", None): "local", ("local", "1"): "local, 1 thread", ("dask", None): "dask"}
     lines = []
     with tempfile.TemporaryDirectory() as work:
-        base = Path(work) / "qtt.yaml"  # the sweep's cases load their config from a file
-        base.write_text(yaml.safe_dump(qtt_run_config(Path(work) / "results"), sort_keys=False), encoding="utf-8")
-        sweep = Path(work) / "bench.yaml"
-        sweep.write_text(yaml.safe_dump({"base": base.name, "set": {"algorithm.termination.n_gen": 60},
-                                         "seeds": [1, 2, 3, 4]}), encoding="utf-8")
         timings = {}
-        for executor, workers in (("local", 1), ("local", 2), ("dask", 1), ("dask", 2)):
-            start = time.perf_counter()
-            run_sweep(sweep, Path(work) / f"{executor}{workers}", executor, workers)
-            timings[(executor, workers)] = time.perf_counter() - start
-        for executor in ("local", "dask"):
-            lines.append(f"sweep 4 cases  {executor:<5} 2 workers vs 1    "
-                         f"{timings[(executor, 1)] / timings[(executor, 2)]:>8.2f}× "
-                         f"({timings[(executor, 1)]:.1f} s → {timings[(executor, 2)]:.1f} s)")
+        for executor, threads in variants:
+            before = os.environ.get("OPTIM_THREADS")
+            if threads is not None:
+                os.environ["OPTIM_THREADS"] = threads
+            try:
+                for workers in (1, 2):
+                    start = time.perf_counter()
+                    run_sweep(sweep, Path(work) / f"{executor}{threads}{workers}", executor, workers)
+                    timings[(executor, threads, workers)] = time.perf_counter() - start
+            finally:
+                if threads is not None:
+                    os.environ.pop("OPTIM_THREADS") if before is None else os.environ.update(OPTIM_THREADS=before)
+        for executor, threads in variants:
+            one, two = timings[(executor, threads, 1)], timings[(executor, threads, 2)]
+            lines.append(f"sweep qtt_seeds {labels[(executor, threads)]:<15} 2 workers vs 1 {one / two:>6.2f}× "
+                         f"({one:.1f} s → {two:.1f} s)")
     return lines
 
 
