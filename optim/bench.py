@@ -347,7 +347,11 @@ def bench_scaling() -> list[str]:
 
 def peak_rss_mib(workspace: Mapping[str, object], n_designs: int = 100) -> float:
     """Peak resident memory [MiB] of a fresh process that builds QTT with ``workspace`` and evaluates one population:
-    what the operating system counts (``getrusage``'s ``ru_maxrss``), interpreter and libraries included."""
+    what the operating system counts, interpreter and libraries included.
+
+    Linux's ``VmHWM`` of the process (/proc/self/status); elsewhere ``getrusage``'s ``ru_maxrss``, which
+    Linux carries over from the parent through fork and exec, so that it would report the bench's own
+    size once that is larger."""
     import subprocess
     import sys
 
@@ -355,10 +359,13 @@ def peak_rss_mib(workspace: Mapping[str, object], n_designs: int = 100) -> float
             "from optim.bench import random_designs; "
             "p = QTTDimensionalProblem({'workspace': json.loads(sys.argv[1])}); "
             f"p.evaluate(random_designs(p, {n_designs})); "
-            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+            "status = open('/proc/self/status').read() if sys.platform == 'linux' else ''; "
+            "peak = [l.split()[1] for l in status.splitlines() if l.startswith('VmHWM:')]; "
+            "maxrss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss // (1024 if sys.platform == 'darwin' else 1); "
+            "print(peak[0] if peak else maxrss)")
     done = subprocess.run([sys.executable, "-c", code, json.dumps(dict(workspace))], capture_output=True, text=True,
                           check=True, timeout=600)
-    return int(done.stdout.split()[-1]) / 1024  # Linux reports KiB
+    return int(done.stdout.split()[-1]) / 1024  # KiB
 
 
 def bench_sweeps() -> list[str]:
