@@ -65,7 +65,6 @@ def largest_eigenvalue(A: ca.SX, steps: int = BISECTION_STEPS) -> ca.SX:
       leading principal minor ``f_k = (μ − d_k) f_{k−1} − e²_{k−1} f_{k−2}`` (f₀ = 1) is positive
       (the Sturm sequence; no division, and no overflow at the scale of 1). The half of the
       interval that holds λ_max is kept.
-
     - Last, one Newton step on f_n from the interval's upper end, which is ≥ λ_max. f_n is
       real-rooted, so the step does not pass λ_max; it is kept inside the interval.
 
@@ -93,20 +92,29 @@ def largest_eigenvalue(A: ca.SX, steps: int = BISECTION_STEPS) -> ca.SX:
     for _ in range(steps):
         half = 0.5 * half
         mid = low + half
-        minor_before, minor = 1.0, mid - d_scaled[0]
-        above = minor > 0
-        for k in range(1, n):
-            minor_before, minor = minor, (mid - d_scaled[k]) * minor - e2_scaled[k - 1] * minor_before
+        minors, _ = leading_minors(mid, d_scaled, e2_scaled)
+        above = minors[0] > 0
+        for minor in minors[1:]:
             above = ca.logic_and(above, minor > 0)
         low = low + ca.if_else(above, 0.0, half)  # μ ≤ λ_max: λ_max is in the upper half
     # one Newton step on f_n from the interval's upper end, which is ≥ λ_max: it stays ≥ λ_max (f_n is
     # real-rooted) and takes the error from the interval's width to rounding where λ_max is not clustered
     top = low + half
-    minor_before, minor = 1.0, top - d_scaled[0]
-    slope_before, slope = 0.0, 1.0
-    for k in range(1, n):
-        minor_before, minor, slope_before, slope = (
-            minor, (top - d_scaled[k]) * minor - e2_scaled[k - 1] * minor_before,
-            slope, minor + (top - d_scaled[k]) * slope - e2_scaled[k - 1] * slope_before)
-    newton = top - ca.if_else(slope > 0, minor / slope, 0.0)
+    minors, slope = leading_minors(top, d_scaled, e2_scaled)
+    newton = top - ca.if_else(slope > 0, minors[-1] / slope, 0.0)
     return ca.fmin(ca.fmax(newton, low), top) * lower
+
+
+def leading_minors(mu, d: list, e2: list) -> tuple[list, ca.SX]:
+    """The leading principal minors f_1 … f_n of ``μI − T`` for the tridiagonal T (diagonal ``d``, squared
+    off-diagonal ``e2``) by the three-term recurrence, and the derivative of f_n in μ (its recurrence
+    differentiated). A symbolic graph keeps only what its outputs use: the bisection steps, which read
+    the minors' signs, carry no derivative."""
+    minors = [mu - d[0]]
+    before, slope_before, slope = 1.0, 0.0, 1.0
+    for k in range(1, len(d)):
+        current = minors[-1]
+        minors.append((mu - d[k]) * current - e2[k - 1] * before)
+        slope_before, slope = slope, current + (mu - d[k]) * slope - e2[k - 1] * slope_before
+        before = current
+    return minors, slope

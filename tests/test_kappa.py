@@ -4,7 +4,7 @@ The model computes κ₂ = √(λ_max(J_hᵀJ_h)·λ_max(J_h⁻ᵀJ_h⁻¹)) by 
 tridiagonal forms in its CasADi graph (``optim.problems.platform.spectral_condition``);
 ``condition_numbers`` (the batched SVD) is the reference. Measured by these tests (numpy 2.4.6,
 CasADi 3.8.2): 15,075 design-poses with κ ≤ 1e5 agree to 1e-10 relative — the worst difference
-is 1.3e-12 over 9,900 random design-poses (at κ ≈ 7.5e3), 1.1e-15 over the 891 of a short run's
+is 1.3e-12 over 9,900 random design-poses (at κ ≈ 7.5e3), 1.3e-15 over the 891 of a short run's
 front (κ ≤ 2.5) and 1.8e-11 over near-singular designs (at κ ≈ 9.2e4; κ > 1e3 and > 1e4 among
 them). Above κ = 1e5 (to 8e10) they differ by at most 0.95·κ·ε, the order of the SVD's own error
 (σ_min to about ε·σ_max). So the method is weakest near singularity, where both it and the SVD

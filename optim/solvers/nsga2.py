@@ -61,6 +61,7 @@ LABELS = {"nsga2": "NSGA-II", "nsga3": "NSGA-III", "agemoea": "AGE-MOEA", "smsem
 #: that a run checkpointed by an earlier version still resumes)
 CHECKPOINT_KEY = "nsga2"
 
+
 def population_rows(pop, name: str) -> np.ndarray:
     """``pop.get(name)`` for ``X``, ``F`` or ``G``, read from each individual's attribute directly.
 

@@ -656,7 +656,7 @@ configs/089_hybrid_primary_objective.yaml:
   base: qtt_hybrid.yaml
   set: {algorithm.primary_objective: max_leg_force_kN}
   command: evaluate {file}
-  error: '{file}: algorithm.primary_objective: unknown key (expected one of: checkpoint_every, crossover, eliminate_duplicates, mutation, n_offsprings, name, polish, pop_size, seed, start, termination)'
+  error: '{file}: algorithm.primary_objective: unknown key (expected one of: checkpoint_every, crossover, eliminate_duplicates, mutation, n_offsprings, name, polish, polish_points, pop_size, seed, start, termination)'
 
 configs/090_gbt_five_feed_arm_points.yaml:
   about: five feed-arm points instead of six
