@@ -216,7 +216,8 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--executor", choices=["local", "dask"], default="local",
                     help="local process pool (default) or Dask distributed")
     sw.add_argument("--workers", type=int, metavar="N",
-                    help="processes (local, default 1) or Dask workers of a LocalCluster (default 2)")
+                    help="processes of the local pool, or Dask workers of a LocalCluster (default: one per core this "
+                         "process may use); the cores are shared out as model threads among the workers")
     sw.add_argument("--scheduler", metavar="ADDR",
                     help="with --executor dask: an existing scheduler, e.g. tcp://10.0.0.5:8786 (default: start a "
                          "LocalCluster)")

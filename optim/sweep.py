@@ -187,7 +187,7 @@ def run_sweep(
     runner: _LocalRunner | _DaskRunner | None = None
     try:
         runner = _DaskRunner(str(base), workers, scheduler) if executor == "dask" and pending else \
-            _LocalRunner(str(base), workers or 1)
+            _LocalRunner(str(base), workers or default_workers())
         out.mkdir(parents=True, exist_ok=True)
         say(f"sweep {name}: {len(cases)} cases, {len(cases) - len(pending)} already finished, {len(pending)} to run "
             f"({executor}) → {out}")
@@ -244,6 +244,15 @@ def check_scheduler(address: str) -> None:
 
 # executors: run(pending) yields (case, row) as cases finish; stop() ends every worker (idempotent)
 _started = None  # in a pool worker: the queue on which it says which case it starts
+
+
+def default_workers() -> int:
+    """Workers of a sweep when ``--workers`` is not given: the cores this process may use. Cases are independent,
+    so processes scale where one case's threads do not (pymoo's part of a case is serial): two workers of one
+    thread each finish configs/sweeps/qtt_seeds.yaml in 2.9 s where one worker of two threads takes 3.9 s."""
+    from optim.batch import default_threads
+
+    return default_threads()
 
 
 def threads_per_worker(workers: int) -> int:
@@ -369,10 +378,11 @@ class _DaskRunner:
                              "pip install -e '.[dask]' (or 'dask[distributed]')") from None
         self.base, self.cluster, self.futures = base, None, {}
         if scheduler is None:
-            self.cluster = LocalCluster(n_workers=workers or 2, threads_per_worker=1, processes=True,
+            self.cluster = LocalCluster(n_workers=workers or default_workers(), threads_per_worker=1, processes=True,
                                         dashboard_address=None)
             self.client = Client(self.cluster)
-            self.client.register_plugin(_quiet_on_sigint(threads_per_worker(workers or 2)), name="optim-ignore-sigint")
+            self.client.register_plugin(_quiet_on_sigint(threads_per_worker(workers or default_workers())),
+                                        name="optim-ignore-sigint")
         else:
             try:
                 self.client = Client(scheduler, timeout=CONNECT_TIMEOUT)
