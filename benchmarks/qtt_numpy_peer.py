@@ -95,8 +95,8 @@ def main() -> None:
     m = len(problem.poses)
     X = random_designs(problem, 100)
     batch = median_time(lambda: problem.evaluate(X)) / (len(X) * m)
-    small = X[:3]
-    loop = median_time(lambda: qtt_numpy_objectives(problem, small), repeats=2) / (len(small) * m)
+    small = X[:30]  # 990 design-poses, about 0.1 s a call: enough for a stable median of 5
+    loop = median_time(lambda: qtt_numpy_objectives(problem, small)) / (len(small) * m)
     print(f"qtt            batch path {batch * 1e6:.2f} µs, numpy peer loop {loop * 1e6:.2f} µs per design-pose: "
           f"batch {loop / batch:.1f}× faster")
 
