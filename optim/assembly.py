@@ -73,7 +73,7 @@ def build_problem(loaded: LoadedConfig) -> Problem:
         # name the --set argument, not the file, when an override supplied the offending value
         prefix = f"{source}: "
         if loaded.overrides and exc.message.startswith(prefix):
-            keypath = exc.message[len(prefix):].split(":", 1)[0]
+            keypath = exc.message[len(prefix):].split(":", 1)[0].split(" (", 1)[0]  # "key.path (the file it read)"
             origin = source_of(keypath, source, loaded.overrides)
             if origin != source:
                 raise ConfigError(origin + exc.message[len(source):]) from None

@@ -156,8 +156,7 @@ class QTTSectionParameters(StrictModel):
 def parse_design_from(text: str, source: str) -> dict[str, float]:
     """``'path.csv#row=N'`` → the qtt design of that row, or ``'design.yaml'`` (of ``optim pick``) → its
     design; a ConfigError naming the key otherwise."""
-    from optim.designs import read_design_file
-    from optim.tables import numeric_columns, read_csv_table
+    from optim.designs import design_from_csv, read_design_file
 
     where = f"{source}: problem.parameters.geometry.design_from"
     path_text, _, fragment = text.partition("#")
@@ -176,14 +175,9 @@ def parse_design_from(text: str, source: str) -> dict[str, float]:
             raise ConfigError(f"{where}: got {shown(text)}, expected 'path/to/pareto.csv#row=N' or a design.yaml")
         row = int(fragment[4:])
     try:
-        frame = read_csv_table(Path(path_text), where)
-        if row >= len(frame):
-            rows = f"{len(frame)} data row{'s' if len(frame) != 1 else ''}"
-            raise InputError(f"{where}: row {row} is out of range; {path_text} has {rows}")
-        values = numeric_columns(frame, list(VARIABLE_NAMES), f"{where} ({path_text})", "the qtt variables", [row])
+        return design_from_csv(Path(path_text), row, list(VARIABLE_NAMES), f"{where} ({path_text})", "row")
     except InputError as exc:
         raise ConfigError(exc.message) from None
-    return dict(zip(VARIABLE_NAMES, values[0].tolist(), strict=True))
 
 
 class QTTSectionProblem(ModelProblem):

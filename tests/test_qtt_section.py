@@ -172,8 +172,8 @@ def test_geometry_from_a_missing_row_is_a_config_error(tmp_path, capsys):
     setting = f"problem.parameters.geometry.design_from={csv}#row=3"
     assert main(["evaluate", str(SECTION), "--set", setting]) == 2
     assert capsys.readouterr().err.strip() == (
-        f"error: --set {setting} (on {SECTION}): problem.parameters.geometry.design_from: row 3 is out of range; "
-        f"{csv} has 1 data row")
+        f"error: --set {setting} (on {SECTION}): problem.parameters.geometry.design_from ({csv}): row 3 is out of "
+        "range; the file has 1 data row (0 … 0)")
 
 
 def test_modified_versus_traditional_comparison(tmp_path, capsys):

@@ -768,7 +768,7 @@ configs/105_section_design_from_missing_file.yaml:
   base: qtt_section.yaml
   set: {problem.parameters.geometry.design_from: results/qtt/no-such-run/pareto.csv#row=0}
   command: evaluate {file}
-  error: '{file}: problem.parameters.geometry.design_from: no such file'
+  error: '{file}: problem.parameters.geometry.design_from (results/qtt/no-such-run/pareto.csv): no such file'
 
 configs/106_section_design_from_bad_fragment.yaml:
   about: design_from with '#line=2' instead of '#row=N'
@@ -782,7 +782,7 @@ configs/107_section_design_from_row_out_of_range.yaml:
   base: qtt_section.yaml
   set: {problem.parameters.geometry.design_from: tests/corpus/csv/021_design_from_target.csv#row=5}
   command: evaluate {file}
-  error: '{file}: problem.parameters.geometry.design_from: row 5 is out of range; tests/corpus/csv/021_design_from_target.csv has 1 data row'
+  error: '{file}: problem.parameters.geometry.design_from (tests/corpus/csv/021_design_from_target.csv): row 5 is out of range; the file has 1 data row (0 … 0)'
 
 configs/108_section_design_from_nan_cell.yaml:
   about: design_from a row with a NaN cell
