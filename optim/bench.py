@@ -378,7 +378,11 @@ def bench_sweeps() -> list[str]:
     from optim.sweep import run_sweep
 
     sweep = example_path("sweeps/qtt_seeds.yaml")
-    variants = (("local", None), ("local", "1"), ("dask", None))
+    try:
+        import distributed  # noqa: F401 - only whether the Dask row can run
+        variants: tuple[tuple[str, str | None], ...] = (("local", None), ("local", "1"), ("dask", None))
+    except ImportError:
+        variants = (("local", None), ("local", "1"))
     labels = {("local", None): "local", ("local", "1"): "local, 1 thread", ("dask", None): "dask"}
     lines = []
     with tempfile.TemporaryDirectory() as work:
@@ -399,6 +403,9 @@ def bench_sweeps() -> list[str]:
             one, two = timings[(executor, threads, 1)], timings[(executor, threads, 2)]
             lines.append(f"sweep qtt_seeds {labels[(executor, threads)]:<15} 2 workers vs 1 {one / two:>6.2f}× "
                          f"({one:.1f} s → {two:.1f} s)")
+    if len(variants) < 3:
+        lines.append("sweep qtt_seeds dask            not measured: dask.distributed is not installed "
+                     "(pip install -e '.[dask]')")
     return lines
 
 
