@@ -420,6 +420,8 @@ class HybridSettings(NSGA2Options):
         """The resolved config holds the population settings once: at this level, or in ``start``."""
         data = handler(self)
         unused = ("start",) if self.start is None else tuple(NSGA2Options.model_fields)
+        if self.polish_points is None:  # the default: a config from before the key existed resolves as it did
+            unused += ("polish_points",)
         return {key: value for key, value in data.items() if key not in unused}
 
     def start_settings(self) -> PopulationSettings:

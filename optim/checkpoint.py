@@ -5,7 +5,7 @@ Two files per run directory, removed when the run completes:
 - ``checkpoint.pkl``, the solver states, rewritten atomically (temporary name, rename) whenever a
   solver saves. Its layout (:data:`MAGIC`)::
 
-      optim checkpoint 3
+      optim checkpoint 4
       {"versions": {...}, "states_sha256": "...", "journal": {"bytes": n, "sha256": "..."}}   one line of JSON
       <pickle of the solver states>
 
@@ -48,8 +48,12 @@ from optim.errors import InputError
 CHECKPOINT = "checkpoint.pkl"
 #: the append-only part of a checkpoint, beside it (see the module docstring)
 JOURNAL = "checkpoint.journal"
-#: the first line of a checkpoint file (format 3: a JSON header line, then the pickled states)
-MAGIC = b"optim checkpoint 3\n"
+#: the first line of a checkpoint file (format 4: a JSON header line with the journal's length and hash, then the
+#: pickled states; format 3, the same without a journal, is still read). Earlier versions of optim refuse format 4
+#: in one line instead of failing on states they cannot unpickle.
+MAGIC = b"optim checkpoint 4\n"
+#: the first line of the checkpoints written before the journal existed
+MAGIC_3 = b"optim checkpoint 3\n"
 #: the distribution whose version is the project's own
 DISTRIBUTION = "radiotelescope-optim"
 #: what a checkpoint records and a resume compares: Python, the project, the libraries the numbers come from
@@ -96,6 +100,8 @@ def decode(data: bytes) -> tuple[dict[str, Any], bytes]:
 
     The states are returned only if their SHA-256 is the one the header records.
     """
+    if data.startswith(MAGIC_3):
+        data = MAGIC + data[len(MAGIC_3):]
     if not data.startswith(MAGIC):
         if data[:1] == b"\x80":  # a pickle: the checkpoints of earlier versions
             raise ValueError("it was written by an earlier version of optim, whose checkpoints record no hash, "

@@ -39,11 +39,11 @@ def parse_design_argument(text: str) -> dict[str, float]:
 
 
 def design_from_csv(path: Path, row: int, names: Sequence[str], where: str | None = None,
-                    row_label: str = "--row") -> dict[str, float]:
+                    row_label: str = "--row", what: str = "the problem's variables") -> dict[str, float]:
     """The variables of one row of a CSV (e.g. a pareto.csv); row 0 is the first data row.
 
-    Messages start with ``where`` (default ``--from-csv PATH``, the CLI's) and name the row as
-    ``row_label`` (``--row``; a config's ``path.csv#row=N`` says ``row``)."""
+    Messages start with ``where`` (default ``--from-csv PATH``, the CLI's), name the row as
+    ``row_label`` (``--row``; a config's ``path.csv#row=N`` says ``row``) and the columns as ``what``."""
     from optim.tables import numeric_columns, read_csv_table
 
     label = where or f"--from-csv {path}"
@@ -52,7 +52,7 @@ def design_from_csv(path: Path, row: int, names: Sequence[str], where: str | Non
         rows = f"{len(frame)} data row{'s' if len(frame) != 1 else ''}" + (f" (0 … {len(frame) - 1})" if len(frame)
                                                                            else "")
         raise InputError(f"{label}: {row_label} {row} is out of range; the file has {rows}")
-    values = numeric_columns(frame, names, label, "the problem's variables", rows=[row])
+    values = numeric_columns(frame, names, label, what, rows=[row])
     return dict(zip(names, values[0].tolist(), strict=True))
 
 

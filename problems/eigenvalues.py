@@ -10,6 +10,7 @@ pose in one call. Accuracy and cost against ``numpy.linalg.svd``: BENCHMARKS.md,
 from __future__ import annotations
 
 import casadi as ca
+import numpy as np
 
 #: bisection steps of :func:`largest_eigenvalue`: each halves an interval that starts at most 2·λ_max wide
 #: and holds λ_max, so the result is within 2^-36 ≈ 1.5e-11 of λ_max, relative, whatever the spacing of the
@@ -102,7 +103,11 @@ def largest_eigenvalue(A: ca.SX, steps: int = BISECTION_STEPS) -> ca.SX:
     top = low + half
     minors, slope = leading_minors(top, d_scaled, e2_scaled)
     newton = top - ca.if_else(slope > 0, minors[-1] / slope, 0.0)
-    return ca.fmin(ca.fmax(newton, low), top) * lower
+    value = ca.fmin(ca.fmax(newton, low), top) * lower
+    # a zero matrix (max dᵢ = 0) has λ_max = 0; a NaN anywhere in A reaches d or e, where fmax and the
+    # comparisons would drop it: it makes the result NaN (a test CasADi cannot simplify away, unlike 0·x)
+    finite = ca.fabs(sum(d) + sum(e)) < np.inf
+    return ca.if_else(finite, ca.if_else(lower > 0, value, 0.0), np.nan)
 
 
 def leading_minors(mu, d: list, e2: list) -> tuple[list, ca.SX]:

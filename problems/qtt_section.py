@@ -175,7 +175,8 @@ def parse_design_from(text: str, source: str) -> dict[str, float]:
             raise ConfigError(f"{where}: got {shown(text)}, expected 'path/to/pareto.csv#row=N' or a design.yaml")
         row = int(fragment[4:])
     try:
-        return design_from_csv(Path(path_text), row, list(VARIABLE_NAMES), f"{where} ({path_text})", "row")
+        return design_from_csv(Path(path_text), row, list(VARIABLE_NAMES), f"{where} ({path_text})", "row",
+                               "the qtt variables")
     except InputError as exc:
         raise ConfigError(exc.message) from None
 

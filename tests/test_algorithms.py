@@ -179,7 +179,7 @@ def test_hybrid_polishes_an_nsga3_front(tmp_path):
     assert info["hypervolume_polished"] >= info["hypervolume_nsga3"]
     assert len(pd.read_csv(out / "polish.csv")) == 2 * info["front_size_nsga3"]
     resolved = yaml.safe_load((out / "config.yaml").read_text())["algorithm"]
-    assert list(resolved) == ["name", "start", "polish", "polish_points"]
+    assert list(resolved) == ["name", "start", "polish"]
     assert resolved["start"]["seed"] == 4 and info["seed"] == 4  # --seed reaches the start algorithm
     assert load_config(out / "config.yaml").config.algorithm.start.seed == 4
 

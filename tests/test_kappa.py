@@ -174,3 +174,16 @@ def test_largest_eigenvalue_of_matrices_with_clustered_singular_values():
     values = np.array(mapped(ca.DM(np.hstack(list(M))))).ravel()
     reference = np.linalg.eigvalsh(M)[:, -1]
     assert np.max(np.abs(values - reference) / reference) < BISECTION_BOUND
+
+
+def test_largest_eigenvalue_of_a_zero_matrix_is_zero_and_a_nan_is_carried():
+    """Edge cases of the bisection: the zero matrix (its bracket is empty), and a NaN in one off-diagonal entry,
+    which comparisons and fmax alone would drop."""
+    A = ca.SX.sym("A", 6, 6)
+    f = ca.Function("lmax", [A], [largest_eigenvalue(A)])
+    assert float(f(np.zeros((6, 6)))) == 0.0
+    M = np.eye(6)
+    M[1, 4] = M[4, 1] = np.nan
+    assert np.isnan(float(f(M)))
+    D = np.diag([3.0, 1.0, 7.0, 2.0, 0.5, 4.0])  # already diagonal: every Householder step reflects a zero column
+    assert float(f(D)) == 7.0

@@ -105,3 +105,30 @@ def test_a_checkpoint_save_does_not_grow_with_the_run(tmp_path):
         rows = [record["row"] for record in Checkpoint(directory / CHECKPOINT).records("nsga2")]
         assert rows == [{k: v for k, v in row.items() if k != "hypervolume"} for row in result.history]
     assert sizes[120][0] < 1.5 * sizes[20][0] and sizes[120][1] > 5 * sizes[20][1], sizes
+
+
+def test_a_checkpoint_from_before_the_journal_resumes_through_a_second_kill(tmp_path, uninterrupted):
+    """A format-3 checkpoint (the history and fronts inside the state, no journal), resumed, killed again, resumed:
+    the first save after the old state journals every generation, so the second resume finds them all."""
+    import pickle
+
+    from optim.checkpoint import CHECKPOINT, JOURNAL, MAGIC, MAGIC_3, Checkpoint, decode, encode
+    from optim.solvers.nsga2 import _saved_generations
+
+    out = tmp_path / "run"
+    assert optim("run", QTT, "--out", str(out), "--quiet", *SHORT, kill_at="after_checkpoint:2").returncode == -9
+    header, states = decode((out / CHECKPOINT).read_bytes())
+    data = pickle.loads(states)  # noqa: S301 - the test's own checkpoint
+    state = data["nsga2"]
+    history, fronts = _saved_generations(Checkpoint(out / CHECKPOINT), state, 2)
+    data["nsga2"] = {**{k: v for k, v in state.items() if k != "generations"}, "history": history, "fronts": fronts}
+    old = encode(header["versions"], pickle.dumps(data, protocol=pickle.HIGHEST_PROTOCOL))
+    (out / CHECKPOINT).write_bytes(MAGIC_3 + old[len(MAGIC):])
+    (out / JOURNAL).unlink()
+    assert len(history) == 10
+    assert optim("run", "--resume", str(out), "--quiet", kill_at="after_checkpoint:1").returncode == -9
+    assert (out / CHECKPOINT).read_bytes().startswith(MAGIC)  # rewritten in the current format, with its journal
+    resumed = optim("run", "--resume", str(out), "--quiet")
+    assert resumed.returncode == 0, resumed.stderr
+    for name in ("pareto.csv", "history.csv"):
+        assert (out / name).read_bytes() == (uninterrupted / name).read_bytes(), name

@@ -66,7 +66,7 @@ def solve_hybrid(problem: Problem, settings: HybridSettings, progress: ProgressC
     partial = False
     chosen = polished_points(first.F[:, 0] * signs[0], settings.polish_points)
     try:
-        for p in chosen:
+        for done, p in enumerate(chosen, start=1):
             x_p, F_p = first.X[p], first.F[p]
             start_min = F_p * signs
             for k in range(problem.n_obj):
@@ -93,7 +93,7 @@ def solve_hybrid(problem: Problem, settings: HybridSettings, progress: ProgressC
                 rows.append(row)
                 if progress is not None:
                     values = "  ".join(f"{o.name}={v:.5g}" for o, v in zip(problem.objectives, ev.F[0], strict=True))
-                    progress(Progress("polish", None, dict(row), f"polish {p + 1}/{len(first.X)} min "
+                    progress(Progress("polish", None, dict(row), f"polish {done}/{len(chosen)} min "
                                       f"{problem.objectives[k].name}  {solution.status:<26} {values}"
                                       f"{'  improved' if better else ''}"))
     except KeyboardInterrupt:
@@ -113,8 +113,8 @@ def solve_hybrid(problem: Problem, settings: HybridSettings, progress: ProgressC
         hv_before = normalised_hypervolume(before, ideal, reference)
         hv_after = normalised_hypervolume(after, ideal, reference)
     converged = sum(1 for r in rows if r["success"])
-    polished = f"{len(chosen)} of its points" if len(chosen) < len(first.X) else "every point"
-    message = (f"{label} front of {len(first.X)}, {polished} polished by {len(rows)} IPOPT solves ({converged} "
+    polished = f", {len(chosen)} of its points" if len(chosen) < len(first.X) else ""
+    message = (f"{label} front of {len(first.X)}{polished} polished by {len(rows)} IPOPT solves ({converged} "
                f"converged); {int(improved.sum())} of {len(chosen)} points improved; hypervolume {hv_before:.6f} → "
                f"{hv_after:.6f}")
     return Result(

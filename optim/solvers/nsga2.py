@@ -344,7 +344,9 @@ def solve_population(problem: Problem, settings: PopulationSettings, progress: P
             "n_eval", settings.termination.n_eval)
         algorithm.setup(adapter, termination=termination, seed=settings.seed, verbose=False)
 
-    saved = len(history)  # the generations the checkpoint holds
+    # the generations the journal holds: none yet for a state saved before the journal existed, whose
+    # history was inside the state (the first save then journals all of it)
+    saved = 0 if state is not None and "history" in state else len(history)
     partial = False
     start = time.perf_counter()
     try:
