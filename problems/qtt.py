@@ -331,7 +331,8 @@ class QTTDimensionalProblem(ModelProblem):
 
     def build_point_function(self) -> ca.Function:
         """The CasADi model of one design at one pose (see :func:`design_pose_function`), with κ₂ and the pose
-        errors only if an objective needs them."""
+        errors only if an objective needs them (so :meth:`objective_values` reports the accuracy objectives of a
+        problem that has one of them active)."""
         return design_pose_function(spectral="max_condition_number" in self.objective_names,
                                     accuracy=any(name in self.objective_names for name in ACCURACY_OBJECTIVES))
 
