@@ -299,3 +299,29 @@ def test_settings_that_do_not_fit_the_problems_own_objectives_are_refused_at_ass
         assemble(ROOT / "configs" / "qtt.yaml", ["problem.objectives=null", algorithm])
     config = ROOT / "configs" / "qtt.yaml"
     assert info.value.message.startswith(f"{config}: algorithm.n_neighbors: got 10, expected at most")
+
+
+@pytest.mark.parametrize("feasible_share", [0.0, 0.3, 1.0])
+def test_survival_on_arrays_keeps_the_survivors_pymoo_keeps(feasible_share):
+    """RankAndCrowdingOnArrays against pymoo's RankAndCrowding: the same survivors, in the same order, from
+    populations with feasible and infeasible designs (ties in violation and in objectives among them)."""
+    from pymoo.core.population import Population
+    from pymoo.core.problem import Problem as PymooProblem
+    from pymoo.operators.survival.rank_and_crowding import RankAndCrowding
+
+    from optim.solvers.nsga2 import RankAndCrowdingOnArrays
+
+    rng = np.random.default_rng(7)
+    problem = PymooProblem(n_var=2, n_obj=2, n_ieq_constr=1, xl=0.0, xu=1.0)
+    for trial in range(20):
+        n = 60
+        F = np.round(rng.random((n, 2)), 1)  # coarse: equal objectives and crowding ties
+        G = np.where(rng.random(n) < feasible_share, -1.0, np.round(rng.random(n), 1) + 0.1)[:, None]
+        pop = Population.new(X=rng.random((n, 2)), F=F, G=G)
+        for individual in pop:
+            individual.evaluated = {"F", "G", "CV"}
+        ours = RankAndCrowdingOnArrays().do(problem, pop, n_survive=30, random_state=np.random.default_rng(trial),
+                                            return_indices=True)
+        theirs = RankAndCrowding().do(problem, pop, n_survive=30, random_state=np.random.default_rng(trial),
+                                      return_indices=True)
+        assert ours == theirs

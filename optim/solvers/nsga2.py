@@ -30,9 +30,12 @@ from pymoo.algorithms.moo.moead import ParallelMOEAD
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.algorithm import Algorithm
 from pymoo.core.duplicate import DefaultDuplicateElimination
+from pymoo.core.population import Population
 from pymoo.operators.crossover.sbx import SBX
 from pymoo.operators.mutation.pm import PM
 from pymoo.operators.sampling.rnd import FloatRandomSampling
+from pymoo.operators.survival.rank_and_crowding import RankAndCrowding
+from pymoo.util import default_random_state
 from scipy.spatial.distance import cdist
 
 from optim import interrupts
@@ -77,6 +80,40 @@ def design_rows(pop) -> np.ndarray:
     return population_rows(pop, "X")
 
 
+class RankAndCrowdingOnArrays(RankAndCrowding):
+    """NSGA-II's survival (pymoo's ``RankAndCrowding``, whose ``_do`` ranks and crowds), with its split into
+    feasible and infeasible designs read from the individuals' violations directly.
+
+    pymoo's ``Survival.do`` splits through ``split_by_feasibility``, which asks every individual for
+    ``F``, ``CV`` and ``FEAS`` through ``Individual.get``: 0.6 ms of every generation of 200, about
+    5 % of the default run. This ``do`` is pymoo 0.6.2's with that one step on an array of ``CV``
+    (feasible: ``CV ≤ 0``, pymoo's ``cv_eps`` default; infeasible ones by increasing violation, the
+    same stable order), so the survivors are the same (tests/test_algorithms.py).
+    """
+
+    @default_random_state
+    def do(self, problem, pop, *args, n_survive=None, random_state=None, return_indices=False, **kwargs):
+        if len(pop) == 0:
+            return pop
+        n_survive = len(pop) if n_survive is None else min(n_survive, len(pop))
+        if self.filter_infeasible and problem.has_constraints():
+            violation = np.array([individual.CV[0] for individual in pop])
+            feasible = np.where(violation <= 0.0)[0]
+            infeasible = np.where(~(violation <= 0.0))[0]
+            infeasible = infeasible[np.argsort(violation[infeasible])]
+            survivors = Population() if len(feasible) == 0 else self._do(
+                problem, pop[feasible], *args, n_survive=min(len(feasible), n_survive), random_state=random_state,
+                **kwargs)
+            if n_survive > len(survivors):
+                survivors = Population.merge(survivors, pop[infeasible[:n_survive - len(survivors)]])
+        else:
+            survivors = self._do(problem, pop, *args, n_survive=n_survive, random_state=random_state, **kwargs)
+        if return_indices:
+            position = {individual: k for k, individual in enumerate(pop)}
+            return [position[survivor] for survivor in survivors]
+        return survivors
+
+
 def _duplicate_elimination(eliminate: bool):
     return DefaultDuplicateElimination(func=design_rows) if eliminate else False
 
@@ -91,6 +128,7 @@ def build_algorithm(settings: PopulationSettings, n_obj: int) -> Algorithm:
         if settings.n_offsprings is not None:
             kwargs["n_offsprings"] = settings.n_offsprings
         return NSGA2(pop_size=settings.pop_size, sampling=sampling, crossover=crossover, mutation=mutation,
+                     survival=RankAndCrowdingOnArrays(),
                      eliminate_duplicates=_duplicate_elimination(settings.eliminate_duplicates), **kwargs)
     if isinstance(settings, MOEADSettings):
         return ConstrainedMOEAD(
