@@ -293,6 +293,7 @@ def bench_solvers() -> list[str]:
     from optim.assembly import assemble_loaded
     from optim.config import validate_config
     from optim.indicators import bounded_hypervolume
+    from optim.pareto import to_minimisation
     from optim.runner import run_in_memory
 
     hybrid = example_config("qtt_hybrid.yaml")
@@ -312,8 +313,8 @@ def bench_solvers() -> list[str]:
         result, _, _ = run_in_memory(loaded)
         walls[label] = time.perf_counter() - start
         ideal, nadir = loaded.problem.minimised_hypervolume_bounds()
-        volumes[label] = bounded_hypervolume(result.F * [1 if o.sense == "min" else -1 for o in
-                                                         loaded.problem.objectives], ideal, nadir)
+        volumes[label] = bounded_hypervolume(to_minimisation(result.F, [o.sense for o in loaded.problem.objectives]),
+                                             ideal, nadir)
     baseline = "NSGA-II 100 × 800 gen"
     lines = []
     for label in runs:

@@ -40,6 +40,7 @@ from numpy.typing import NDArray
 
 from optim.designs import DESIGN_FILE_KIND
 from optim.errors import InputError, key_text, names_text, parse_number, shown
+from optim.pareto import to_minimisation
 from optim.problem import Problem
 
 #: two criterion values closer than this (relative to the larger, or absolutely below it) tie
@@ -75,8 +76,7 @@ class RunFront:
 
     def minimised(self, rows: NDArray[np.intp]) -> NDArray[np.float64]:
         """The objectives of ``rows``, maximised ones negated."""
-        F = self.table[self.objectives].to_numpy(float)[rows]
-        return F * np.array([-1.0 if s == "max" else 1.0 for s in self.senses])
+        return to_minimisation(self.table[self.objectives].to_numpy(float)[rows], self.senses)
 
 
 def read_run_front(run: Path) -> RunFront:

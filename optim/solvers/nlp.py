@@ -47,6 +47,7 @@ CONVERGED = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 #: CasADi's timing statistics that count as evaluating the model (the rest is IPOPT's own work)
 _EVALUATION_TIMERS = ("nlp_f", "nlp_g", "nlp_grad", "nlp_grad_f", "nlp_jac_g", "nlp_hess_l")
 
+
 @dataclass
 class SubproblemSolution:
     """One IPOPT solve."""
