@@ -178,14 +178,14 @@ def convergence_plot(histories: Sequence[tuple[str, pd.DataFrame]]):
     return figure
 
 
-def fronts_overlay(fronts: Sequence[tuple[str, pd.DataFrame]], objectives: Sequence[str], senses: Sequence[str],
+def fronts_overlay(fronts: Sequence[tuple[str, np.ndarray]], objectives: Sequence[str], senses: Sequence[str],
                    units: Mapping[str, str]):
-    """Several fronts on the first two objectives (a sweep's cases)."""
+    """Several fronts (label, objective values) on the first two objectives (a sweep's cases)."""
     import plotly.graph_objects as go
 
     figure = go.Figure()
-    for label, table in fronts:
-        figure.add_trace(go.Scatter(x=table[objectives[0]], y=table[objectives[1]], mode="markers", name=label))
+    for label, F in fronts:
+        figure.add_trace(go.Scatter(x=F[:, 0], y=F[:, 1], mode="markers", name=label))
     figure.update_layout(xaxis_title=f"{_labelled(objectives[0], units)} ({senses[0]})",
                          yaxis_title=f"{_labelled(objectives[1], units)} ({senses[1]})", height=560, margin={"t": 30})
     return figure
@@ -366,8 +366,9 @@ def sweep_report(sweep: Path, out: Path) -> dict[Path, str]:
                 _table([[row[c] for c in columns] for row in result.rows], columns)]
     first = fronts[0]
     if len(first.objectives) >= 2:
-        tables = [(case.name, pd.read_csv(case / PARETO_CSV)) for case in cases]
-        sections.append("<h2>Fronts</h2>" + _figure_html(fronts_overlay(tables, first.objectives, first.senses, units)))
+        overlay = fronts_overlay([(case.name, front.F) for case, front in zip(cases, fronts, strict=True)],
+                                 first.objectives, first.senses, units)
+        sections.append("<h2>Fronts</h2>" + _figure_html(overlay))
     histories = [(case.name, optional_table(case / HISTORY_CSV)) for case in cases]
     histories = [(n, h) for n, h in histories if {"evaluations", "hypervolume"} <= set(h.columns)]
     if histories:
