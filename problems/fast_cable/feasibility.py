@@ -54,7 +54,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 from scipy.optimize import linprog
 
-from .tensions import EQUILIBRIUM_TOLERANCE
+from .tensions import EQUILIBRIUM_TOLERANCE, toward_equilibrium, unbalanced_wrench
 
 #: HiGHS's primal and dual feasibility tolerances, on tensions in units of t_max (its default is 1e-7)
 HIGHS_TOLERANCE = 1e-10
@@ -119,7 +119,7 @@ def _project_onto_equilibrium(S, w, t):
     """
     pinv = np.linalg.pinv(S)
     for _ in range(2):
-        t = t - np.einsum("kmi,ki->km", pinv, np.einsum("kim,km->ki", S, t) + w)
+        t = toward_equilibrium(pinv, S, t, w)
     return t
 
 
@@ -161,7 +161,7 @@ def max_margin_distribution(S: NDArray[np.float64], w: NDArray[np.float64], t_mi
                 tensions[k] = one[0]
     solved = np.flatnonzero(np.all(np.isfinite(tensions), axis=1))
     tensions[solved] = _project_onto_equilibrium(S[solved], w[solved] / t_max, tensions[solved]) * t_max
-    residual = np.linalg.norm(np.einsum("kim,km->ki", S, np.nan_to_num(tensions)) + w, axis=1)
+    residual = np.linalg.norm(unbalanced_wrench(S, np.nan_to_num(tensions), w), axis=1)
     # relative to |w|, or to t_min for a pose without load, where |w| = 0
     off_equilibrium = ~(residual <= EQUILIBRIUM_TOLERANCE * np.maximum(np.linalg.norm(w, axis=1), t_min))
     tensions[off_equilibrium] = np.nan

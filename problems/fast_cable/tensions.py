@@ -34,6 +34,17 @@ from numpy.typing import NDArray
 EQUILIBRIUM_TOLERANCE = 1e-9
 
 
+def unbalanced_wrench(S: NDArray[np.float64], t: NDArray[np.float64], w: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``S t + w`` of each pose (K, 6): what tensions ``t`` (K, m) leave of the wrench, 0 at equilibrium."""
+    return np.einsum("kim,km->ki", S, t) + w
+
+
+def toward_equilibrium(pinv: NDArray[np.float64], S: NDArray[np.float64], t: NDArray[np.float64],
+                       w: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``t − S⁺(S t + w)`` of each pose, ``pinv`` the (K, m, 6) pseudo-inverse of the cables allowed to move."""
+    return t - np.einsum("kmi,ki->km", pinv, unbalanced_wrench(S, t, w))
+
+
 def closed_form(S, w, t_mid):
     """Tensions (m) [N] with ``S t + w = 0`` (CasADi): ``−S⁻¹w`` for m = 6, Pott's closed form about t_mid for m > 6.
 
@@ -65,7 +76,7 @@ def improved_closed_form(S: NDArray[np.float64], w: NDArray[np.float64], t_min: 
     for _ in range(m - 6 + 1):
         base = np.where(free, mid, fixed)
         S_free = S * free[:, None, :]
-        t = base - np.einsum("kmi,ki->km", np.linalg.pinv(S_free), w + np.einsum("kim,km->ki", S, base))
+        t = toward_equilibrium(np.linalg.pinv(S_free), S, base, w)
         closed = t if closed is None else closed
         excess = np.where(free, np.maximum(t_min - t, t - t_max), -np.inf)
         worst = np.argmax(excess, axis=1)
@@ -78,7 +89,7 @@ def improved_closed_form(S: NDArray[np.float64], w: NDArray[np.float64], t_min: 
         free[rows, cols] = False
     # where no feasible distribution was found (out of bounds, or free cables left that no longer span the
     # wrench space, so that pinv gave a least-squares answer off equilibrium), report the closed form's tensions
-    residual = np.linalg.norm(np.einsum("kim,km->ki", S, t) + w, axis=1)
+    residual = np.linalg.norm(unbalanced_wrench(S, t, w), axis=1)
     failed = np.any((t < t_min) | (t > t_max), axis=1) | (residual > EQUILIBRIUM_TOLERANCE * np.linalg.norm(w, axis=1))
     t[failed] = closed[failed]
     return t
