@@ -378,11 +378,10 @@ class _DaskRunner:
                              "pip install -e '.[dask]' (or 'dask[distributed]')") from None
         self.base, self.cluster, self.futures = base, None, {}
         if scheduler is None:
-            self.cluster = LocalCluster(n_workers=workers or default_workers(), threads_per_worker=1, processes=True,
-                                        dashboard_address=None)
+            workers = workers or default_workers()
+            self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
             self.client = Client(self.cluster)
-            self.client.register_plugin(_quiet_on_sigint(threads_per_worker(workers or default_workers())),
-                                        name="optim-ignore-sigint")
+            self.client.register_plugin(_quiet_on_sigint(threads_per_worker(workers)), name="optim-ignore-sigint")
         else:
             try:
                 self.client = Client(scheduler, timeout=CONNECT_TIMEOUT)
