@@ -247,12 +247,8 @@ def bench_run_against_peer() -> list[str]:
 def qtt_run_config(output_root: str | Path) -> dict[str, Any]:
     """The default QTT run as a config mapping: the packaged example qtt.yaml (the problem's defaults, Table 3
     as reference design, NSGA-II 100 × 200 generations, seed 1), writing under ``output_root``."""
-    from optim.config import read_yaml
-    from optim.examples import example_path
-
-    raw = read_yaml(example_path("qtt.yaml").read_text(encoding="utf-8"))
-    raw["output"] = {**(raw.get("output") or {}), "root": str(output_root)}
-    return raw
+    raw = example_config("qtt.yaml")
+    return {**raw, "output": {**(raw.get("output") or {}), "root": str(output_root)}}
 
 
 def bench_run() -> list[str]:
