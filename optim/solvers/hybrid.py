@@ -136,7 +136,7 @@ def solve_hybrid(problem: Problem, settings: HybridSettings, progress: ProgressC
             f"front_size_{start.name}": int(len(first.X)),
             "points_polished": int(len(chosen)),
             "points_improved": int(improved.sum()),
-            "fraction_improved": float(improved[chosen].mean()) if len(chosen) else 0.0,
+            "fraction_improved": float(improved[chosen].mean()),  # the front is not empty here (returned above)
             "polish_solves": len(rows),
             "polish_converged": converged,
         },
