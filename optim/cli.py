@@ -16,16 +16,16 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-import numpy as np
-
 from optim import interrupts
 from optim.atomic import json_text
 from optim.cli_parser import build_parser
 from optim.errors import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED, InputError, parse_number, shown
 from optim.os_errors import RunStopped, describe_os_error
+from optim.workers import exit_without_final_collection, start_worker_server
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    exit_without_final_collection()
     parser = build_parser()
     args, unknown = parser.parse_known_args(argv)
     if unknown:
@@ -129,7 +129,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     for k, objective in enumerate(problem.objectives):
         if len(result.F):
             column = result.F[:, k]
-            print(f"  {objective.name}: {np.min(column):.6g} … {np.max(column):.6g} ({objective.sense})")
+            print(f"  {objective.name}: {column.min():.6g} … {column.max():.6g} ({objective.sense})")
     t = info["timings_s"]
     print(f"time: {info['wall_time_s']:.1f} s (evaluation {t['evaluation']:.1f} s, solver {t['solver']:.1f} s, "
           f"io {t['io']:.2f} s), {result.n_eval} evaluations")
@@ -192,6 +192,8 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 
 
 def cmd_analyze(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from optim.pareto import standing_against_front
     from optim.results import latest_run
 
@@ -280,6 +282,8 @@ def _fronts_and_senses(args: argparse.Namespace, paths: list[Path], command: str
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from optim.compare import compare_as_given, format_table, hypervolume_of, load_fronts, regressions
     from optim.results import atomic_write_text
 
@@ -315,6 +319,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
 def cmd_sweep(args: argparse.Namespace) -> int:
     import signal
 
+    if args.executor == "local":  # the workers' fork server imports while this process imports and validates
+        start_worker_server()
     from optim.sweep import INTERRUPTED, NOT_RUN, SUMMARY_CSV, SweepInterrupted, run_sweep
 
     if args.scheduler and args.executor != "dask":

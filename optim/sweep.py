@@ -52,7 +52,7 @@ import signal
 import sys
 import uuid
 from collections import Counter
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -76,6 +76,7 @@ from optim.sweep_case import (
     stopped_row,
     validate_case,
 )
+from optim.workers import adopt_environment, exit_without_final_collection, sigint_ignored, start_worker_server
 
 SUMMARY_CSV = "summary.csv"
 #: summary.csv's status of a case that started but did not finish (the sweep was stopped), and of one never started
@@ -263,12 +264,15 @@ def threads_per_worker(workers: int) -> int:
     return max(1, default_threads() // max(1, workers))
 
 
-def _worker_start(started, threads: int) -> None:
-    """Pool worker initializer: ignore SIGINT (the parent decides; it terminates workers), note the queue, and
-    take this worker's share of the cores (unless ``OPTIM_THREADS`` says otherwise)."""
+def _worker_start(started, threads: int, environment: dict[str, str]) -> None:
+    """Pool worker initializer: ignore SIGINT (the parent decides; it terminates workers), take the parent's
+    environment (:mod:`optim.workers`) and this worker's share of the cores (unless ``OPTIM_THREADS`` says
+    otherwise), note the queue, and exit without the final garbage collection."""
     global _started
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    adopt_environment(environment)
     os.environ.setdefault("OPTIM_THREADS", str(threads))
+    exit_without_final_collection()
     _started = started
 
 
@@ -277,27 +281,11 @@ def _pool_case(base: str, overrides: dict[str, Any], seed: int, case_dir: str) -
     return run_case(base, overrides, seed, case_dir)
 
 
-@contextlib.contextmanager
-def _sigint_ignored() -> Iterator[None]:
-    """SIGINT ignored within the block (a few milliseconds): processes started in it inherit that through exec."""
-    try:
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    except ValueError:  # not the main thread, whose handlers are not ours to change
-        previous = None
-    try:
-        yield
-    finally:
-        if previous is not None:
-            signal.signal(signal.SIGINT, previous)
-
-
 class _LocalRunner:
-    """A spawn process pool (CasADi's threads and fork do not mix), replaced when a worker dies."""
+    """A process pool of workers forked from the fork server (:mod:`optim.workers`), replaced when one dies."""
 
     def __init__(self, base: str, workers: int) -> None:
-        import multiprocessing
-
-        self.base, self.workers, self.context = base, workers, multiprocessing.get_context("spawn")
+        self.base, self.workers, self.context = base, workers, start_worker_server()
         self.pool, self.futures, self.processes = None, {}, {}  # processes: pid → Process of the current pool
 
     def _note_processes(self) -> None:  # ProcessPoolExecutor lists its workers only privately
@@ -312,9 +300,9 @@ class _LocalRunner:
             started = self.context.SimpleQueue()  # one per pool: a worker killed while writing to it spoils only it
             size = min(self.workers, len(queue))
             self.pool = ProcessPoolExecutor(size, mp_context=self.context, initializer=_worker_start,
-                                            initargs=(started, threads_per_worker(size)))
+                                            initargs=(started, threads_per_worker(size), dict(os.environ)))
             self.processes = {}
-            with _sigint_ignored():  # the workers start (in submit) ignoring it: no traceback before their initializer
+            with sigint_ignored():  # the workers start (in submit) ignoring it: no traceback before their initializer
                 self.futures = {self.pool.submit(_pool_case, self.base, *job[1:]): job for job in queue}
             self._note_processes()
             broken = []

@@ -21,7 +21,8 @@ from helpers import child_env, cli_error
 
 from optim.cli import main
 from optim.results import config_file_text
-from optim.sweep import SweepConfig, expand_cases
+from optim.sweep import SweepConfig, expand_cases, run_sweep
+from optim.workers import start_worker_server
 
 ROOT = Path(__file__).resolve().parents[1]
 QTT = ROOT / "configs" / "qtt.yaml"
@@ -154,6 +155,18 @@ def test_a_worker_killed_mid_case_is_one_failed_case_and_a_rerun_resumes_it(tmp_
     assert (out / "seed=2" / "checkpoint.pkl").is_file()
     assert main(["sweep", str(path), "--out", str(out), "--quiet"]) == 0
     assert json.loads((out / "seed=2" / "run.json").read_text())["resumed_from_generation"] == 10
+
+
+@pytest.mark.slow
+def test_the_workers_take_the_environment_of_the_sweep_not_of_their_fork_server(tmp_path, monkeypatch):
+    """The fork server runs already, started with this process's environment; a setting made afterwards (here the
+    test hook that kills seed=2's worker) still reaches the workers forked from it, as it would spawned ones."""
+    start_worker_server()
+    monkeypatch.setenv("OPTIM_KILL_AT", "after_checkpoint:2")
+    monkeypatch.setenv("OPTIM_KILL_CASE", "seed=2")
+    summary = run_sweep(write_sweep(tmp_path, {**KILL_SWEEP, "seeds": [1, 2]}), tmp_path / "out", workers=2)
+    assert list(summary["status"]) == ["ok", "failed"]
+    assert summary.set_index("case").loc["seed=2", "error"].startswith("worker process died (signal 9, SIGKILL)")
 
 
 @pytest.mark.slow
