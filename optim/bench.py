@@ -365,16 +365,24 @@ def peak_rss_mib(workspace: Mapping[str, object], n_designs: int = 100) -> float
     return int(done.stdout.split()[-1]) / 1024  # KiB
 
 
-def bench_sweeps() -> list[str]:
-    """The packaged sweep ``sweeps/qtt_seeds.yaml`` (6 cases of 0.4-1 s) with 1 and 2 workers: the local process pool,
-    the same with one model thread per worker (``OPTIM_THREADS=1``: the processes' own scaling; by default a
-    single worker evaluates on every core), and a Dask LocalCluster."""
+#: alternating pairs (1 worker, then 2) timed per sweep variant; the median pair's ratio is reported
+SWEEP_REPEATS = 3
+
+
+def bench_sweeps(repeats: int = SWEEP_REPEATS) -> list[str]:
+    """The packaged sweep ``sweeps/qtt_seeds.yaml`` (6 cases of 0.6-1.7 s on two cores) as a user types it, ``python -m
+    optim sweep … --workers 1`` against ``--workers 2``, each a fresh process (its imports, the workers' start and
+    exit included): the local process pool by default (one worker evaluates on every core, two share them); with
+    one model thread per worker (``OPTIM_THREADS=1``: the processes' own scaling, as when one worker was one
+    core); on a Dask LocalCluster. The runs alternate (1, 2, 1, 2, …: the load of the machine falls on both
+    alike) and the median of ``repeats`` ratios is reported with its range."""
     import os
+    import subprocess
+    import sys
 
     from optim.examples import example_path
-    from optim.sweep import run_sweep
 
-    sweep = example_path("sweeps/qtt_seeds.yaml")
+    sweep = str(example_path("sweeps/qtt_seeds.yaml"))
     try:
         import distributed  # noqa: F401 - only whether the Dask row can run
         variants: tuple[tuple[str, str | None], ...] = (("local", None), ("local", "1"), ("dask", None))
@@ -383,23 +391,24 @@ def bench_sweeps() -> list[str]:
     labels = {("local", None): "local", ("local", "1"): "local, 1 thread", ("dask", None): "dask"}
     lines = []
     with tempfile.TemporaryDirectory() as work:
-        timings = {}
         for executor, threads in variants:
-            before = os.environ.get("OPTIM_THREADS")
-            if threads is not None:
-                os.environ["OPTIM_THREADS"] = threads
-            try:
+            environment = {**os.environ, **({"OPTIM_THREADS": threads} if threads else {})}
+            pairs = []
+            for repeat in range(repeats):
+                pair = []
                 for workers in (1, 2):
+                    out = Path(work) / f"{executor}{threads}-{workers}-{repeat}"
                     start = time.perf_counter()
-                    run_sweep(sweep, Path(work) / f"{executor}{threads}{workers}", executor, workers)
-                    timings[(executor, threads, workers)] = time.perf_counter() - start
-            finally:
-                if threads is not None:
-                    os.environ.pop("OPTIM_THREADS") if before is None else os.environ.update(OPTIM_THREADS=before)
-        for executor, threads in variants:
-            one, two = timings[(executor, threads, 1)], timings[(executor, threads, 2)]
-            lines.append(f"sweep qtt_seeds {labels[(executor, threads)]:<15} 2 workers vs 1 {one / two:>6.2f}× "
-                         f"({one:.1f} s → {two:.1f} s)")
+                    subprocess.run([sys.executable, "-m", "optim", "sweep", sweep, "--out", str(out), "--quiet",
+                                    "--executor", executor, "--workers", str(workers)], env=environment, check=True,
+                                   stdout=subprocess.DEVNULL, timeout=600)
+                    pair.append(time.perf_counter() - start)
+                pairs.append(pair)
+            ratios = sorted(one / two for one, two in pairs)
+            one, two = statistics.median(p[0] for p in pairs), statistics.median(p[1] for p in pairs)
+            lines.append(f"sweep qtt_seeds {labels[(executor, threads)]:<15} 2 workers vs 1 "
+                         f"{statistics.median(ratios):>6.2f}× (range {ratios[0]:.2f}-{ratios[-1]:.2f}; "
+                         f"median {one:.1f} s → {two:.1f} s)")
     if len(variants) < 3:
         lines.append("sweep qtt_seeds dask            not measured: dask.distributed is not installed "
                      "(pip install -e '.[dask]')")
