@@ -76,7 +76,9 @@ def improved_closed_form(S: NDArray[np.float64], w: NDArray[np.float64], t_min: 
     for _ in range(m - 6 + 1):
         base = np.where(free, mid, fixed)
         S_free = S * free[:, None, :]
-        t = toward_equilibrium(np.linalg.pinv(S_free), S, base, w)
+        # a fixed cable stays at its bound: pinv's row of its zeroed column is zero only up to rounding, and
+        # on some machines' LAPACK that rounding put a cable fixed at t_max 1e-11 N beyond it, a failed pose
+        t = np.where(free, toward_equilibrium(np.linalg.pinv(S_free), S, base, w), fixed)
         closed = t if closed is None else closed
         excess = np.where(free, np.maximum(t_min - t, t - t_max), -np.inf)
         worst = np.argmax(excess, axis=1)
