@@ -419,13 +419,15 @@ def _quiet_shutdown() -> None:
 
 def _quiet_on_sigint(threads: int):
     """A Dask worker plugin: the LocalCluster's workers, in the sweep's process group, ignore a terminal's Ctrl-C
-    (as pool workers do), also when the nanny restarts one, and take their share of the cores."""
+    (as pool workers do), also when the nanny restarts one, take their share of the cores, and exit without the
+    final garbage collection (:mod:`optim.workers`): the cluster's close waits for them."""
     from dask.distributed import WorkerPlugin
 
     class IgnoreSigint(WorkerPlugin):
         def setup(self, worker) -> None:  # noqa: ARG002 - the plugin's signature
             signal.signal(signal.SIGINT, signal.SIG_IGN)
             os.environ.setdefault("OPTIM_THREADS", str(threads))
+            exit_without_final_collection()
 
     return IgnoreSigint()
 
