@@ -365,8 +365,11 @@ def peak_rss_mib(workspace: Mapping[str, object], n_designs: int = 100) -> float
     return int(done.stdout.split()[-1]) / 1024  # KiB
 
 
-#: alternating pairs (1 worker, then 2) timed per sweep variant; the median pair's ratio is reported
+#: rounds of alternating pairs (one worker, then two) of every sweep variant; the median pair's ratio is reported
 SWEEP_REPEATS = 3
+#: fixed pure-Python work (about 1.5 s here) run as one process and as two at once: the machine's own scaling
+#: from one core to two, which no two-worker sweep can exceed (on this machine the host shares the second core)
+CPU_BURN = "s = 0\nfor i in range(15_000_000):\n    s += i"
 
 
 def bench_sweeps(repeats: int = SWEEP_REPEATS) -> list[str]:
@@ -374,8 +377,9 @@ def bench_sweeps(repeats: int = SWEEP_REPEATS) -> list[str]:
     optim sweep … --workers 1`` against ``--workers 2``, each a fresh process (its imports, the workers' start and
     exit included): the local process pool by default (one worker evaluates on every core, two share them); with
     one model thread per worker (``OPTIM_THREADS=1``: the processes' own scaling, as when one worker was one
-    core); on a Dask LocalCluster. The runs alternate (1, 2, 1, 2, …: the load of the machine falls on both
-    alike) and the median of ``repeats`` ratios is reported with its range."""
+    core); on a Dask LocalCluster. Beside them the machine's own scaling (:data:`CPU_BURN`: two copies at once
+    against one, as throughput). Each round runs every pair once, one worker then two, so that the load of the
+    machine falls on all alike; the median of ``repeats`` ratios is reported with its range."""
     import os
     import subprocess
     import sys
@@ -389,25 +393,41 @@ def bench_sweeps(repeats: int = SWEEP_REPEATS) -> list[str]:
     except ImportError:
         variants = (("local", None), ("local", "1"))
     labels = {("local", None): "local", ("local", "1"): "local, 1 thread", ("dask", None): "dask"}
-    lines = []
+
+    def burn(copies: int) -> None:
+        children = [subprocess.Popen([sys.executable, "-c", CPU_BURN]) for _ in range(copies)]
+        for child in children:
+            child.wait()
+
+    def timed(step: Callable[..., object], *args: Any, **kwargs: Any) -> float:
+        start = time.perf_counter()
+        step(*args, **kwargs)
+        return time.perf_counter() - start
+
+    pairs: dict[Any, list[tuple[float, float]]] = {variant: [] for variant in ("machine", *variants)}
     with tempfile.TemporaryDirectory() as work:
-        for executor, threads in variants:
-            environment = {**os.environ, **({"OPTIM_THREADS": threads} if threads else {})}
-            pairs = []
-            for repeat in range(repeats):
+        for repeat in range(repeats):
+            one, two = timed(burn, 1), timed(burn, 2)
+            pairs["machine"].append((2 * one, two))  # two copies' work: throughput of two cores against one
+            for executor, threads in variants:
+                environment = {**os.environ, **({"OPTIM_THREADS": threads} if threads else {})}
                 pair = []
                 for workers in (1, 2):
-                    out = Path(work) / f"{executor}{threads}-{workers}-{repeat}"
-                    start = time.perf_counter()
-                    subprocess.run([sys.executable, "-m", "optim", "sweep", sweep, "--out", str(out), "--quiet",
-                                    "--executor", executor, "--workers", str(workers)], env=environment, check=True,
-                                   stdout=subprocess.DEVNULL, timeout=600)
-                    pair.append(time.perf_counter() - start)
-                pairs.append(pair)
-            ratios = sorted(one / two for one, two in pairs)
-            one, two = statistics.median(p[0] for p in pairs), statistics.median(p[1] for p in pairs)
-            lines.append(f"sweep qtt_seeds {labels[(executor, threads)]:<15} 2 workers vs 1 "
-                         f"{statistics.median(ratios):>6.2f}× (range {ratios[0]:.2f}-{ratios[-1]:.2f}; "
+                    command = [sys.executable, "-m", "optim", "sweep", sweep, "--quiet", "--executor", executor,
+                               "--out", str(Path(work) / f"{executor}{threads}-{workers}-{repeat}"),
+                               "--workers", str(workers)]
+                    pair.append(timed(subprocess.run, command, env=environment, check=True,
+                                      stdout=subprocess.DEVNULL, timeout=600))
+                pairs[(executor, threads)].append((pair[0], pair[1]))
+    lines = []
+    for variant, timings in pairs.items():
+        ratios = sorted(one / two for one, two in timings)
+        summary = f"{statistics.median(ratios):>6.2f}× (range {ratios[0]:.2f}-{ratios[-1]:.2f}"
+        if variant == "machine":
+            lines.append(f"machine         2 CPU-bound processes vs 1 {summary}; the ceiling of the rows below)")
+        else:
+            one, two = statistics.median(t[0] for t in timings), statistics.median(t[1] for t in timings)
+            lines.append(f"sweep qtt_seeds {labels[variant]:<15} 2 workers vs 1 {summary}; "
                          f"median {one:.1f} s → {two:.1f} s)")
     if len(variants) < 3:
         lines.append("sweep qtt_seeds dask            not measured: dask.distributed is not installed "
