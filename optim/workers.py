@@ -54,16 +54,19 @@ def sigint_ignored() -> Iterator[None]:
 
 def start_worker_server() -> multiprocessing.context.BaseContext:
     """The start context of sweep workers: the fork server, started (once per process) if it is not running,
-    importing :data:`WORKER_PRELOAD`; spawn where there is none. Returns at once: the server imports in the
-    background, and the first worker waits for it."""
+    importing :data:`WORKER_PRELOAD`; spawn where there is none or it cannot start. Returns at once: the server
+    imports in the background, and the first worker waits for it."""
     if "forkserver" not in multiprocessing.get_all_start_methods():
         return multiprocessing.get_context("spawn")
     from multiprocessing import forkserver
 
     context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(list(WORKER_PRELOAD))  # read when the server starts; later calls change nothing
-    with sigint_ignored():
-        forkserver.ensure_running()
+    try:
+        with sigint_ignored():
+            forkserver.ensure_running()
+    except OSError:  # no socket or process for the server (a sandbox, a full /tmp): workers that import themselves
+        return multiprocessing.get_context("spawn")
     return context
 
 

@@ -3,11 +3,12 @@ garbage collection, and still run their exit handlers."""
 
 from __future__ import annotations
 
+import multiprocessing.forkserver
 import os
 import subprocess
 import sys
 
-from optim.workers import adopt_environment
+from optim.workers import adopt_environment, start_worker_server
 
 #: an exit handler registered before the fast exit runs after it (atexit is last in, first out): it sees the
 #: objects frozen, then proves that handlers still run by writing a line
@@ -48,3 +49,11 @@ def test_a_worker_adopts_the_parents_environment_whole(monkeypatch):
         assert dict(os.environ) == parent
     finally:
         adopt_environment(original)
+
+
+def test_workers_are_spawned_where_the_fork_server_cannot_start(monkeypatch):
+    def refused() -> None:
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr(multiprocessing.forkserver, "ensure_running", refused)
+    assert start_worker_server().get_start_method() == "spawn"
