@@ -17,7 +17,8 @@ pass/fail threshold:
   same Jacobians (:func:`bench_kappa`), alone and as the whole evaluation of force + κ₂;
 - with the full bench, the end-to-end split of a default QTT run (the packaged example qtt.yaml,
   Table 3 as reference design), how the cost grows with the population and the workspace sampling, with
-  peak resident memory (a fresh process each), and a 4-case sweep with 1 and 2 workers.
+  peak resident memory (a fresh process each), and the packaged 6-case sweep with 1 and 2 workers, typed as
+  a user types it, beside the machine's own scaling from one core to two (:func:`bench_sweeps`).
 
 The vectorised plain-numpy QTT peer (:mod:`optim.peer`, what a competent pymoo user writes) ships
 with the package and is timed here against the batch path and the default run; the per-design,

@@ -279,7 +279,9 @@ def build_parser() -> argparse.ArgumentParser:
                         description="Measure, in this process, the batch evaluation of each problem against a "
                                     "per-design, per-pose Python loop and against the compiled model alone; with "
                                     "no PROBLEM (or qtt) also the split of a default run, the scaling with "
-                                    "population and workspace samples, peak memory and sweep throughput.")
+                                    "population and workspace samples, peak memory, and the packaged sweep "
+                                    "with 1 and 2 workers as fresh commands beside the machine's own scaling "
+                                    "from one core to two (about 3 minutes on two cores).")
     be.add_argument("problem", nargs="?", metavar="PROBLEM", help="one registered problem (default: all)")
     be.add_argument("--quick", action="store_true", help="only the per-problem comparisons")
 

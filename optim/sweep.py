@@ -250,7 +250,8 @@ _started = None  # in a pool worker: the queue on which it says which case it st
 def default_workers() -> int:
     """Workers of a sweep when ``--workers`` is not given: the cores this process may use. Cases are independent,
     so processes scale where one case's threads do not (pymoo's part of a case is serial): two workers of one
-    thread each finish configs/sweeps/qtt_seeds.yaml in 2.9 s where one worker of two threads takes 3.9 s."""
+    thread each finish configs/sweeps/qtt_seeds.yaml in 3.7-5.0 s from the shell where one worker of two threads
+    takes 5.2-6.6 s (2026-12-21, BENCHMARKS.md)."""
     from optim.batch import default_threads
 
     return default_threads()
