@@ -158,6 +158,40 @@ def test_a_worker_killed_mid_case_is_one_failed_case_and_a_rerun_resumes_it(tmp_
 
 
 @pytest.mark.slow
+def test_a_killed_fork_server_fails_the_cases_it_ran_and_leaves_no_worker(tmp_path):
+    """The workers' fork server SIGKILLed while two cases run: those two fail in one line, the third runs in a new
+    pool from a new server, no process of the sweep is left, and a rerun resumes the two from their checkpoints."""
+    sweep = {"base": str(QTT), "set": {"algorithm.pop_size": 12, "algorithm.termination.n_gen": 400,
+                                       "algorithm.checkpoint_every": 20}, "seeds": [1, 2, 3]}
+    path, out = write_sweep(tmp_path, sweep), tmp_path / "out"
+    child = subprocess.Popen([sys.executable, "-m", "optim", "sweep", str(path), "--out", str(out), "--workers", "2",
+                              "--quiet"], cwd=ROOT, env=child_env(), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                             text=True, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 120
+        while len(list(out.glob("*/checkpoint.pkl"))) < 2 and time.monotonic() < deadline:  # both cases run
+            time.sleep(0.02)
+        servers = [pid for pid in descendants(child.pid)  # its workers, forked from it, share its command line
+                   if b"multiprocessing.forkserver" in Path(f"/proc/{pid}/cmdline").read_bytes()
+                   and int(_stat(pid)[1]) == child.pid]
+        assert len(servers) == 1
+        workers = descendants(servers[0])
+        os.kill(servers[0], signal.SIGKILL)
+        _, stderr = child.communicate(timeout=120)
+    finally:
+        if child.poll() is None:
+            child.kill()
+    assert child.returncode == 1 and "Traceback" not in stderr, stderr
+    assert len(workers) == 2 and not [pid for pid in workers | descendants(child.pid) if running(pid)]
+    summary = pd.read_csv(out / "summary.csv").set_index("case")
+    failed = summary.index[summary["status"] == "failed"]
+    assert len(failed) == 2 and summary["status"].value_counts()["ok"] == 1
+    assert all(summary.loc[case, "error"].startswith("worker process died") for case in failed)
+    assert main(["sweep", str(path), "--out", str(out), "--quiet"]) == 0
+    assert all(json.loads((out / case / "run.json").read_text())["resumed_from_generation"] > 0 for case in failed)
+
+
+@pytest.mark.slow
 def test_the_workers_take_the_environment_of_the_sweep_not_of_their_fork_server(tmp_path, monkeypatch):
     """The fork server runs already, started with this process's environment; a setting made afterwards (here the
     test hook that kills seed=2's worker) still reaches the workers forked from it, as it would spawned ones."""
