@@ -38,7 +38,8 @@ again finishes it. Workers ignore SIGINT (a terminal's Ctrl-C reaches the proces
 decides. **A worker that dies** (SIGKILL, the OOM killer) breaks a process pool for all its cases:
 the case it ran is failed ("worker process died (signal 9, SIGKILL)"), the pool is replaced and the
 others are submitted again. The workers fork from a fork server (:mod:`optim.workers`); should it die,
-the cases its workers ran fail alike ("exit code 255"), and the next pool starts a new server. Dask retries a task whose worker died; a case whose workers all die fails.
+the cases its workers ran fail alike ("exit code 255"), and the next pool starts a new server. Dask
+retries a task whose worker died; a case whose workers all die fails.
 """
 
 from __future__ import annotations
