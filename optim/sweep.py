@@ -275,7 +275,7 @@ def _worker_start(started, threads: int, environment: dict[str, str]) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     adopt_environment(environment)
     os.environ.setdefault("OPTIM_THREADS", str(threads))
-    exit_without_final_collection()
+    exit_without_final_collection()  # for a spawned worker: one forked by the server ends in os._exit already
     _started = started
 
 
@@ -288,7 +288,7 @@ class _LocalRunner:
     """A process pool of workers forked from the fork server (:mod:`optim.workers`), replaced when one dies."""
 
     def __init__(self, base: str, workers: int) -> None:
-        self.base, self.workers, self.context = base, workers, start_worker_server()
+        self.base, self.workers = base, workers
         self.pool, self.futures, self.processes = None, {}, {}  # processes: pid → Process of the current pool
 
     def _note_processes(self) -> None:  # ProcessPoolExecutor lists its workers only privately
@@ -300,9 +300,10 @@ class _LocalRunner:
 
         queue, tries = list(pending), dict.fromkeys((job[0] for job in pending), 0)
         while queue:
-            started = self.context.SimpleQueue()  # one per pool: a worker killed while writing to it spoils only it
+            context = start_worker_server()  # only once there is a case to run; a server that died starts again
+            started = context.SimpleQueue()  # one per pool: a worker killed while writing to it spoils only it
             size = min(self.workers, len(queue))
-            self.pool = ProcessPoolExecutor(size, mp_context=self.context, initializer=_worker_start,
+            self.pool = ProcessPoolExecutor(size, mp_context=context, initializer=_worker_start,
                                             initargs=(started, threads_per_worker(size), dict(os.environ)))
             self.processes = {}
             with sigint_ignored():  # the workers start (in submit) ignoring it: no traceback before their initializer
