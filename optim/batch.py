@@ -22,14 +22,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from optim.jit_cache import c_compiler, compile_note, is_intact, jit_cache_dir, store, write_c_source
+from optim.timing import cores
 
 
 def default_threads() -> int:
     """Threads for mapped evaluation: the cores this process may use."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # pragma: no cover - not on Linux
-        return max(1, os.cpu_count() or 1)
+    return cores()
 
 
 #: appended to every generated model: one call evaluates n columns in C, so that no Python runs per column

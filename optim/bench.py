@@ -42,43 +42,10 @@ from numpy.typing import NDArray
 
 from optim.ops import NUMPY
 from optim.problem import ModelProblem, Problem
+from optim.timing import REPEATS, PairedRatio, median_time, paired_timings, speed_text
 
-REPEATS = 5
 #: design × point pairs the elementwise baseline is timed over (at least one design)
 LOOP_PAIRS = 1000
-
-
-def speed_text(measured_s: float, baseline_s: float, width: int = 0, digits: int = 2) -> str:
-    """How ``measured_s`` compares with ``baseline_s`` in words, the factor always at least 1.
-
-    ``"3.50× faster"`` when the measured takes 1/3.5 of the baseline's time, ``"1.36× slower"`` when it takes
-    1.36 times as long (never ``"0.74× faster"``: a factor below 1 reads as its opposite). ``width`` right-aligns
-    the factor in a column of the bench's table.
-
-    Examples
-    --------
-    >>> speed_text(1.0, 3.5)
-    '3.50× faster'
-    >>> speed_text(1.36, 1.0)
-    '1.36× slower'
-    >>> speed_text(0.85, 1.0, digits=3)
-    '1.176× faster'
-    """
-    if not (measured_s > 0 and baseline_s > 0):
-        return f"{'n/a':>{width}}"
-    faster = measured_s <= baseline_s
-    factor = baseline_s / measured_s if faster else measured_s / baseline_s
-    return f"{factor:>{width}.{digits}f}× {'faster' if faster else 'slower'}"
-
-
-def median_time(action: Callable[[], object], repeats: int = REPEATS) -> float:
-    action()  # warm-up: compilation, caches
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        action()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def random_designs(problem: Problem, n: int, seed: int = 0) -> NDArray[np.float64]:
@@ -136,29 +103,34 @@ def points_per_design(problem: Problem) -> int:
 
 
 def bench_problem(name: str, problem: Problem, n_designs: int = 100) -> list[str]:
-    """Lines for one problem: batch throughput, the elementwise baseline and the compiled reference."""
-    lines = []
+    """Lines for one problem: batch throughput, the elementwise baseline and the compiled reference, per design-point,
+    in alternating rounds (:func:`optim.timing.paired_timings`)."""
     X = random_designs(problem, n_designs)
     m = points_per_design(problem)
     pairs = n_designs * m
-    batch = median_time(lambda: problem.evaluate(X)) / pairs
-    unit = "design-points/s" if m > 1 else "designs/s"
-    lines.append(f"{name:<14} {'batch path':<36} {1 / batch:>10,.0f} {unit} "
-                 f"({batch * 1e6:.2f} µs each, {m} points per design)")
+    actions: dict[str, Callable[[], object]] = {"batch": lambda: problem.evaluate(X)}
     if isinstance(problem, ModelProblem):
         small = X[:max(1, min(3, LOOP_PAIRS // m))]
-        loop = median_time(lambda: elementwise_objectives(problem, small), repeats=2) / (len(small) * m)
+        actions["loop"] = lambda: elementwise_objectives(problem, small)
         label = "batch vs VM call per design, point"
+        inputs = problem.pair_inputs(problem.named(X))
+        actions["floor"] = lambda: problem.batch_function(*inputs)
     else:
         small = X[:20]
-        loop = median_time(lambda: [problem.evaluate(row[None, :]) for row in small], repeats=2) / len(small)
+        actions["loop"] = lambda: [problem.evaluate(row[None, :]) for row in small]
         label = "batch vs Problem.evaluate per design"
-    lines.append(f"{name:<14} {label:<36} {speed_text(batch, loop, 10, 1)}")
-    if isinstance(problem, ModelProblem):
-        inputs = problem.pair_inputs(problem.named(X))
-        reference = median_time(lambda: problem.batch_function(*inputs)) / pairs
-        lines.append(f"{name:<14} {'batch vs compiled map (floor)':<36} {speed_text(batch, reference, 10)} "
-                     f"({reference * 1e6:.2f} µs per design-point in the model itself)")
+    times = paired_timings(actions, rounds=3, repeats=3)
+    per_pair = {"batch": pairs, "loop": len(small) * (m if isinstance(problem, ModelProblem) else 1), "floor": pairs}
+    times = {key: [t / per_pair[key] for t in values] for key, values in times.items()}
+    batch = statistics.median(times["batch"])
+    unit = "design-points/s" if m > 1 else "designs/s"
+    lines = [f"{name:<14} {'batch path':<36} {1 / batch:>10,.0f} {unit} ({batch * 1e6:.2f} µs each, {m} points per "
+             "design)",
+             f"{name:<14} {label:<36} {PairedRatio.of(times, 'batch', 'loop').text(10, 1)}"]
+    if "floor" in times:
+        floor = PairedRatio.of(times, "batch", "floor")
+        lines.append(f"{name:<14} {'batch vs compiled map (floor)':<36} {floor.text(10)}; "
+                     f"{floor.baseline * 1e6:.2f} µs per design-point in the model itself")
     return lines
 
 
@@ -168,7 +140,7 @@ def bench_kappa(n_designs: int = 100) -> list[str]:
     Per design-pose: the model with κ₂ minus the model without it, against ``condition_numbers``
     (``numpy.linalg.svd``) of the Jacobians the model returns; and ``Problem.evaluate`` of the
     default objectives (force + κ₂) against the former path — the model without κ₂, its terms,
-    then the SVD. Medians of interleaved repeats, so that the machine's load falls on both alike.
+    then the SVD. Alternating rounds, so that the machine's load falls on all alike.
     """
     from optim.problems.platform import condition_numbers
     from optim.problems.qtt import QTTDimensionalProblem
@@ -186,31 +158,23 @@ def bench_kappa(n_designs: int = 100) -> list[str]:
         without.values_from_outputs(outputs, named, n_designs)
         condition_numbers(outputs["J_h"])
 
-    actions = {"model with": lambda: with_kappa.batch_function(*inputs),
-               "model without": lambda: without.batch_function(*inputs),
-               "svd": lambda: condition_numbers(raw["J_h"]),
-               "evaluate": lambda: with_kappa.evaluate(X), "svd path": svd_path}
-    times: dict[str, list[float]] = {name: [] for name in actions}
-    for action in actions.values():
-        action()  # warm-up: compilation, caches
-    for _ in range(3 * REPEATS):
-        for name, action in actions.items():
-            start = time.perf_counter()
-            action()
-            times[name].append(time.perf_counter() - start)
-    t = {name: statistics.median(values) / pairs for name, values in times.items()}
-    in_model = max(t["model with"] - t["model without"], 1e-12)
-    return [f"{'qtt κ₂':<14} {'in the compiled model vs numpy SVD':<36} {speed_text(in_model, t['svd'], 10)} "
-            f"({in_model * 1e6:.2f} µs against {t['svd'] * 1e6:.2f} µs per design-pose)",
-            f"{'qtt κ₂':<14} {'evaluate force + κ₂ vs SVD path':<36} {speed_text(t['evaluate'], t['svd path'], 10)} "
-            f"({t['evaluate'] * 1e6:.2f} µs against {t['svd path'] * 1e6:.2f} µs per design-pose)"]
+    times = paired_timings({"model with": lambda: with_kappa.batch_function(*inputs),
+                            "model without": lambda: without.batch_function(*inputs),
+                            "svd": lambda: condition_numbers(raw["J_h"]),
+                            "evaluate": lambda: with_kappa.evaluate(X), "svd path": svd_path})
+    times["in model"] = [max(a - b, 1e-12) for a, b in zip(times["model with"], times["model without"], strict=True)]
+    rows = {"in the compiled model vs numpy SVD": PairedRatio.of(times, "in model", "svd"),
+            "evaluate force + κ₂ vs SVD path": PairedRatio.of(times, "evaluate", "svd path")}
+    return [f"{'qtt κ₂':<14} {label:<36} {ratio.text(10)}; {ratio.measured / pairs * 1e6:.2f} µs against "
+            f"{ratio.baseline / pairs * 1e6:.2f} µs per design-pose" for label, ratio in rows.items()]
 
 
 def bench_robust(n_designs: int = 100) -> list[str]:
     """Robust against nominal evaluation of a QTT population with the shop tolerances (issue 29: at most 4×).
 
-    Beside the whole evaluation, the compiled spreads alone against the compiled model alone (the forward
-    derivatives' own cost, one direction per toleranced input), and the Monte Carlo verification per design.
+    Beside the whole evaluation, the compiled spread function alone (the nominal outputs with every term's spread,
+    forward and reverse sweeps, :mod:`optim.problem.robust`) against the compiled model alone, and the Monte Carlo
+    verification per design.
     """
     from optim.assembly import build_problem, robust_counterpart
     from optim.batch import expand_pairs
@@ -223,20 +187,19 @@ def bench_robust(n_designs: int = 100) -> list[str]:
     model = robust.robust_model
     X = random_designs(nominal, n_designs)
     named = nominal.named(X)
-    nominal_s = median_time(lambda: nominal.evaluate(X))
-    robust_s = median_time(lambda: robust.evaluate(X))
     inputs = nominal.pair_inputs(named)
     pairs = [*expand_pairs(model.z_of(named), model.points), model.spec.scales()]
-    model_s = median_time(lambda: nominal.batch_function(*inputs))
-    spreads_s = median_time(lambda: model.batch(*pairs))
+    times = paired_timings({"nominal": lambda: nominal.evaluate(X), "robust": lambda: robust.evaluate(X),
+                            "model": lambda: nominal.batch_function(*inputs), "spreads": lambda: model.batch(*pairs)})
+    evaluation = PairedRatio.of(times, "robust", "nominal")
     front = X[:4]
     verify_s = median_time(lambda: model.verify(front), repeats=1) / len(front)
     directions = len(model.positions)
     return [
-        f"robust qtt     {'robust vs nominal evaluation':<36} {speed_text(robust_s, nominal_s, 10)} "
-        f"(pop {n_designs}, {directions} toleranced inputs; target at most 4× slower)",
-        f"robust qtt     {'spreads vs model, compiled alone':<36} {speed_text(spreads_s, model_s, 10)} "
-        f"({directions} forward directions)",
+        f"robust qtt     {'robust vs nominal evaluation':<36} {evaluation.text(10)}; {evaluation.measured * 1e3:.1f} "
+        f"against {evaluation.baseline * 1e3:.1f} ms per population of {n_designs}, {directions} toleranced inputs "
+        "(issue 29's target: at most 4× slower)",
+        f"robust qtt     {'spreads vs model, compiled alone':<36} {PairedRatio.of(times, 'spreads', 'model').text(10)}",
         f"robust qtt     {'verification per front design':<36} {verify_s:>8.3f} s "
         f"({model.spec.samples} samples × {len(model.points)} poses)",
     ]

@@ -57,7 +57,7 @@ LAYERS: dict[str, tuple[str, ...]] = {
     "leaves": ("optim.atomic", "optim.designs", "optim.errors", "optim.indicators", "optim.interrupts",
                "optim.native_output",
                "optim.os_errors", "optim.pareto", "optim.plotting", "optim.sampling", "optim.schema",
-               "optim.statistics", "optim.tables", "optim.yaml_reader"),
+               "optim.statistics", "optim.tables", "optim.timing", "optim.yaml_reader"),
 }
 #: the layers a layer's modules may import besides their own: the solvers and the results know the contract, never
 #: a model; the config is data (it builds no problem and runs no solver); the models know the contract and leaves

@@ -33,9 +33,26 @@ def test_a_timing_that_cannot_be_compared_is_not_a_number(measured, baseline):
 def test_the_floor_row_says_faster_when_the_batch_path_beats_the_floor(monkeypatch):
     """Timings in the order bench_problem takes them: batch 1.0 s for 4 designs, the VM loop 3.0 s for 3, the compiled
     floor 1.25 s for the 4: per design-point the loop takes 4 times as long, the floor 1.25 times."""
-    timings = iter([1.0, 3.0, 1.25])
-    monkeypatch.setattr(bench, "median_time", lambda action, repeats=bench.REPEATS: next(timings))
+    rounds = {"batch": [1.0, 1.1, 0.9], "loop": [3.0, 3.0, 3.0], "floor": [1.25, 1.25, 1.25]}
+    monkeypatch.setattr(bench, "paired_timings", lambda actions, **_: {name: rounds[name] for name in actions})
     lines = bench.bench_problem("qtt_section", QTTSectionProblem(), n_designs=4)
-    assert "batch vs VM call per design, point" in lines[1] and lines[1].endswith(" 4.0× faster")
-    assert "batch vs compiled map (floor)" in lines[2] and " 1.25× faster (" in lines[2]
+    assert "batch vs VM call per design, point" in lines[1] and lines[1].endswith(" 4.0× faster (3.6–4.4 in 3 pairs)")
+    assert "batch vs compiled map (floor)" in lines[2] and " 1.25× faster (1.14–1.39 in 3 pairs)" in lines[2]
     assert "slower" not in "".join(lines)
+
+
+def test_a_range_that_crosses_one_names_both_directions():
+    from optim.timing import PairedRatio
+
+    text = PairedRatio((0.95, 1.0, 1.05), (1.0, 1.0, 1.0)).text(0)
+    assert text == "1.00× faster (1.05× slower to 1.05× faster in 3 pairs)"
+
+
+@pytest.mark.parametrize(("load", "cores", "busy"), [(0.4, 2, False), (1.5, 2, False), (1.51, 2, True), (3.7, 4, True)])
+def test_the_bench_warns_when_another_process_holds_a_core(load, cores, busy):
+    from optim.timing import busy_warning
+
+    warning = busy_warning(load, cores)
+    assert (warning is not None) == busy
+    if busy:
+        assert warning.startswith(f"warning: the machine is busy (load average {load:.2f} on {cores} cores")

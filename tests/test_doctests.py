@@ -21,10 +21,12 @@ MODULES = (
     "optim.problem.geometry",
     "optim.problem.margins",
     "optim.problem.model",
+    "optim.problem.robust",
     "optim.problem.specs",
     "optim.problem.uncertain",
     "optim.problem.worst_cases",
     "optim.sensitivity",
+    "optim.timing",
 )
 
 
