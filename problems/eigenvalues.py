@@ -123,3 +123,61 @@ def leading_minors(mu, d: list, e2: list) -> tuple[list, ca.SX]:
         slope_before, slope = slope, current + (mu - d[k]) * slope - e2[k - 1] * slope_before
         before = current
     return minors, slope
+
+
+#: the shift of :func:`largest_eigenvector` above λ_max, relative: far above the bisection's error (1.5e-11), so that
+#: ``μI − A`` stays positive definite, and small enough that one step multiplies the eigenvector's share against the
+#: next eigenvalue's by (λ_max − λ₂)/(μ − λ_max) — 10⁵ for a gap of 1e-3 relative
+EIGENVECTOR_SHIFT = 1e-8
+#: inverse-iteration steps from each of two start vectors
+EIGENVECTOR_STEPS = 3
+
+
+def cholesky_solver(M):
+    """``b ↦ M⁻¹b`` for a symmetric positive definite M, by its Cholesky factor written out entry by entry (no branch).
+
+    M = LLᵀ (Golub & Van Loan, Algorithm 4.2.1), then the forward and back substitutions; only the lower triangle of
+    M is read. The factor is formed once for every right-hand side the returned function is given.
+    """
+    n = M.shape[0]
+    L = [[None] * n for _ in range(n)]
+    for j in range(n):
+        diagonal = M[j, j] - sum(L[j][k] * L[j][k] for k in range(j))
+        L[j][j] = ca.sqrt(diagonal)
+        for i in range(j + 1, n):
+            L[i][j] = (M[i, j] - sum(L[i][k] * L[j][k] for k in range(j))) / L[j][j]
+
+    def solve(b):
+        y = []
+        for i in range(n):
+            y.append((b[i] - sum(L[i][k] * y[k] for k in range(i))) / L[i][i])
+        x = [None] * n
+        for i in reversed(range(n)):
+            x[i] = (y[i] - sum(L[k][i] * x[k] for k in range(i + 1, n))) / L[i][i]
+        return ca.vertcat(*x)
+
+    return solve
+
+
+def largest_eigenvector(A, largest, steps: int = EIGENVECTOR_STEPS):
+    """A unit eigenvector of a symmetric positive semi-definite A for its largest eigenvalue ``largest``.
+
+    Inverse iteration (Golub & Van Loan §8.2.2, *Matrix Computations*, 4th ed.) with the shift μ = λ_max(1 + δ),
+    δ = :data:`EIGENVECTOR_SHIFT`, above λ_max so that ``μI − A`` is positive definite (:func:`cholesky_solver`,
+    factored once): each step multiplies the share of the eigenvector against the next one's by
+    ``(μ − λ₂)/(μ − λ_max)``. Two start vectors, neither of which a structured matrix makes orthogonal to the
+    eigenvector for both, are iterated, and the one with the larger Rayleigh quotient is kept (no branch). The sign is
+    arbitrary, as any eigenvector's. Where λ_max is repeated, the result is one vector of its eigenspace.
+    """
+    n = A.shape[0]
+    solve = cholesky_solver(largest * (1.0 + EIGENVECTOR_SHIFT) * ca.DM.eye(n) - A + 1e-300 * ca.DM.eye(n))
+    candidates = []
+    for start in (ca.DM([1.0 / (k + 1) for k in range(n)]), ca.DM([(-1.0) ** k * (k + 2) / n for k in range(n)])):
+        x = start
+        for _ in range(steps):
+            x = solve(x)
+            x = x / ca.norm_2(x)
+        candidates.append(x)
+    first, second = candidates
+    rayleigh = [ca.bilin(A, v, v) for v in candidates]
+    return ca.if_else(rayleigh[0] >= rayleigh[1], first, second)

@@ -41,7 +41,7 @@ from numpy.typing import NDArray
 from pydantic import AfterValidator, Field, model_validator
 
 from optim.ops import NUMPY
-from optim.problems.eigenvalues import largest_eigenvalue
+from optim.problems.eigenvalues import largest_eigenvalue, largest_eigenvector
 from optim.schema import Bool, Float, Int, Range, StrictModel, field_error
 
 N_LEGS = 6
@@ -314,6 +314,28 @@ def condition_numbers(jacobians: NDArray[np.float64]) -> NDArray[np.float64]:
         values[ok] = sv[ok, 0] / sv[ok, -1]
         out[finite] = values
     return out.reshape(shape)
+
+
+def spectral_condition_gradient(J, J_inv=None):
+    """∂κ₂/∂J of the 2-norm condition number κ₂ = σ₁/σₙ of a square matrix, as a CasADi graph (no branch).
+
+    dσᵢ = uᵢᵀ dJ vᵢ for a simple singular value (uᵢ, vᵢ its singular vectors), so
+    ∂κ₂/∂J = κ₂ (u₁v₁ᵀ/σ₁ − uₙvₙᵀ/σₙ) = κ₂ (J v₁v₁ᵀ/σ₁² − uₙuₙᵀ J/σₙ²), with v₁ the eigenvector of JᵀJ and uₙ that
+    of J⁻ᵀJ⁻¹ for their largest eigenvalues σ₁² and 1/σₙ² — the two of :func:`spectral_condition`
+    (:func:`~optim.problems.eigenvalues.largest_eigenvalue`), the vectors by inverse iteration
+    (:func:`~optim.problems.eigenvalues.largest_eigenvector`); only largest eigenvalues, which are well conditioned.
+    Where σ₁ or σₙ is repeated κ₂ is not differentiable; the formula gives one of its one-sided derivatives.
+    Against numpy's SVD and central differences: tests/test_kappa.py.
+    """
+    n = J.shape[0]
+    if J_inv is None:
+        J_inv = ca.solve(J, ca.DM.eye(n))
+    gram, inverse_gram = J.T @ J, J_inv.T @ J_inv
+    largest, inverse_largest = largest_eigenvalue(gram), largest_eigenvalue(inverse_gram)  # σ₁², 1/σₙ²
+    v_1 = largest_eigenvector(gram, largest)
+    u_n = largest_eigenvector(inverse_gram, inverse_largest)
+    kappa = ca.sqrt(largest * inverse_largest)
+    return kappa * ((J @ v_1) @ v_1.T / largest - u_n @ (u_n.T @ J) * inverse_largest)
 
 
 def checked_condition_numbers(kappa: NDArray[np.float64], defined: NDArray[np.float64]) -> NDArray[np.float64]:

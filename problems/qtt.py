@@ -50,6 +50,7 @@ from optim.problems.platform import (
     pose_error_sigma,
     rotation_zyx,
     spectral_condition,
+    spectral_condition_gradient,
     static_matrix,
     worst_case_pose_error,
 )
@@ -501,21 +502,11 @@ class QTTDimensionalProblem(ModelProblem):
                                "actuator_max_error", UM, description="bound on each actuator's length error"),
         ]
 
-    def numeric_objective_derivatives(self, name, outputs, directions):
-        """Derivatives of κ₂ = σ₁/σ₆ of J_h from the graph's exact dJ_h, at many pairs at once.
-
-        dσᵢ = uᵢᵀ dJ_h vᵢ for a simple singular value (uᵢ, vᵢ its singular vectors), so
-        dκ₂ = κ₂ (dσ₁/σ₁ − dσ₆/σ₆); ``directions["J_h"]`` holds dJ_h column-major, (K, 36, d).
-        """
+    def numeric_objective_output_gradients(self, name, outputs):
+        """∂κ₂/∂J_h, a CasADi graph of J_h (:func:`~optim.problems.platform.spectral_condition_gradient`)."""
         if name != "max_condition_number":
             return None
-        J = np.asarray(outputs["J_h"], dtype=float)
-        U, sigma, Vt = np.linalg.svd(J)
-        n = J.shape[-1]
-        d_J = np.asarray(directions["J_h"], dtype=float).reshape(len(J), n, n, -1).transpose(0, 2, 1, 3)  # [k, i, j]
-        d_largest = np.einsum("ki,kijd,kj->kd", U[:, :, 0], d_J, Vt[:, 0, :])
-        d_smallest = np.einsum("ki,kijd,kj->kd", U[:, :, -1], d_J, Vt[:, -1, :])
-        return (sigma[:, :1] / sigma[:, -1:]) * (d_largest / sigma[:, :1] - d_smallest / sigma[:, -1:])
+        return {"J_h": spectral_condition_gradient(outputs["J_h"])}
 
     # -- analysis ----------------------------------------------------------------------------
 

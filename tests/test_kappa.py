@@ -187,3 +187,55 @@ def test_largest_eigenvalue_of_a_zero_matrix_is_zero_and_a_nan_is_carried():
     assert np.isnan(float(f(M)))
     D = np.diag([3.0, 1.0, 7.0, 2.0, 0.5, 4.0])  # already diagonal: every Householder step reflects a zero column
     assert float(f(D)) == 7.0
+
+
+def test_largest_eigenvector_is_numpys_including_clustered_and_structured_matrices():
+    """Inverse iteration from the bisection's λ_max: the eigenvector of numpy's eigh to rounding, for random Gram
+    matrices, for a λ_max one part in 10⁶ from the next, and for diagonal and permuted-diagonal matrices (a start
+    vector orthogonal to the eigenvector for one of them is saved by the other)."""
+    from optim.problems.eigenvalues import largest_eigenvector
+
+    A = ca.SX.sym("A", 6, 6)
+    symmetric = (A + A.T) / 2
+    function = ca.Function("top", [A], [largest_eigenvector(symmetric, largest_eigenvalue(symmetric))])
+    rng = np.random.default_rng(11)
+    gram = [J.T @ J for J in rng.normal(size=(300, 6, 6))]
+    Q, _ = np.linalg.qr(rng.normal(size=(6, 6)))
+    clustered = Q @ np.diag([1.0, 2.0, 3.0, 4.0, 5.0, 5.0 * (1 + 1e-6)]) @ Q.T
+    diagonal = np.diag([1.0, 3.0, 2.0, 9.0, 4.0, 5.0])
+    permuted = np.eye(6)[[3, 0, 5, 1, 4, 2]] @ diagonal @ np.eye(6)[[3, 0, 5, 1, 4, 2]].T
+    for matrix in [*gram, clustered, diagonal, permuted]:
+        found = np.array(function(matrix), dtype=float).ravel()
+        expected = np.linalg.eigh(matrix)[1][:, -1]
+        assert abs(np.linalg.norm(found) - 1) < 1e-14
+        assert 1 - abs(found @ expected) < 1e-12
+
+
+def test_the_gradient_of_kappa_is_the_svd_formula_and_central_differences():
+    """∂κ₂/∂J in the CasADi graph against κ₂ (u₁v₁ᵀ/σ₁ − u₆v₆ᵀ/σ₆) from numpy's SVD, and its directional derivative
+    against central differences of the SVD's κ₂ (step 1e-6, where κ ≤ 1e3: error O(h²) relative).
+
+    They agree to κ²ε relative (measured: 2e-11 at κ = 758, 2.4e-9 at κ = 1.2e4; 3.5e-15 over Table 3's poses,
+    κ 2.6–3.3): the vectors come from JᵀJ and J⁻ᵀJ⁻¹, whose eigenvectors carry the error of a Gram matrix's, about
+    κ times the SVD's own κε; far below what a spread needs."""
+    from optim.problems.platform import spectral_condition_gradient
+
+    J = ca.SX.sym("J", 6, 6)
+    function = ca.Function("gradient", [J], [spectral_condition_gradient(J)])
+    rng = np.random.default_rng(12)
+    problem = QTTDimensionalProblem()
+    X = {name: np.array([value]) for name, value in TABLE_3_DESIGN.items()}
+    jacobians = [*rng.normal(size=(50, 6, 6)), *problem.evaluate_points(X)["J_h"][0]]
+    for matrix in jacobians:
+        gradient = np.array(function(matrix), dtype=float)
+        U, sigma, Vt = np.linalg.svd(matrix)
+        kappa = sigma[0] / sigma[-1]
+        expected = kappa * (np.outer(U[:, 0], Vt[0]) / sigma[0] - np.outer(U[:, -1], Vt[-1]) / sigma[-1])
+        assert np.max(np.abs(gradient - expected)) <= max(1e-12, kappa**2 * EPS) * np.max(np.abs(expected))
+        if kappa > 1e3:
+            continue
+        direction = rng.normal(size=(6, 6))
+        h = 1e-6
+        finite = (condition_numbers((matrix + h * direction)[None])[0]
+                  - condition_numbers((matrix - h * direction)[None])[0]) / (2 * h)
+        assert abs(np.sum(gradient * direction) - finite) <= 1e-6 * max(1.0, abs(finite))

@@ -180,10 +180,9 @@ def test_the_spreads_are_the_first_order_ones_by_central_differences():
         return np.broadcast_to(found[0 if term.kind == "objective" else 1][term.name][term.index], shape)
 
     checked = 0
-    for term, spread in zip(robust.terms, robust.spreads(X, 1), strict=True):
+    spreads, _ = robust.spreads(X, 1)
+    for term, spread in zip(robust.terms, spreads, strict=True):
         source = objective_terms if term.kind == "objective" else constraint_terms
-        if term.kind == "output":  # κ₂: its spread from dJ_h by the problem's derivative (SVD) formula
-            spread = robust.output_spread(term.name, raw, spread)
         nominal_value = raw[robust.outputs[term.name][0]] if term.kind == "output" else np.broadcast_to(
             source[term.name][term.index], (1, *np.shape(source[term.name][term.index])[1:]))
         shape = nominal_value.shape
@@ -195,6 +194,19 @@ def test_the_spreads_are_the_first_order_ones_by_central_differences():
         assert np.max(np.abs(exact - finite)) <= 1e-5 * scale, (term, np.max(np.abs(exact - finite)) / scale)
         checked += exact.size
     assert checked > 700  # 33 poses × (12 force + 12 length terms + κ) and more: every term was compared
+
+
+def test_the_spread_function_gives_the_models_own_outputs_bit_for_bit():
+    """A robust evaluation is one compiled call: its nominal outputs are the problem's evaluate_points', to the bit."""
+    problem = optim.load_problem("qtt")
+    robust = RobustModel(problem, qtt_spec())
+    rng = np.random.default_rng(3)
+    X = {v.name: v.lower + rng.random(40) * (v.upper - v.lower) for v in problem.variables}
+    _, outputs = robust.spreads(X, 40)
+    expected = problem.evaluate_points(X)
+    assert set(outputs) == set(expected)
+    for name, value in expected.items():
+        assert np.array_equal(outputs[name], value, equal_nan=True), name
 
 
 def test_zero_tolerances_give_the_nominal_run_bit_for_bit():

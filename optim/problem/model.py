@@ -242,12 +242,15 @@ class ModelProblem(Problem):
         2-norm condition number is ``("kappa_2", ("J_h",))``."""
         return {}
 
-    def numeric_objective_derivatives(self, name: str, outputs: Mapping[str, NDArray[np.float64]],
-                                      directions: Mapping[str, NDArray[np.float64]]) -> NDArray[np.float64] | None:
-        """Directional derivatives (K, d) of a numeric-only objective's term at K pairs (optional; default None).
+    def numeric_objective_output_gradients(self, name: str, outputs: Mapping[str, Any]) -> Mapping[str, Any] | None:
+        """The gradient of a numeric-only objective's term with respect to the outputs it is a function of, as CasADi
+        expressions (optional; default None).
 
-        ``outputs`` holds each output :meth:`numeric_objective_outputs` names, ``(K, *shape)``; ``directions`` its
-        exact derivatives along ``d`` directions of the inputs, entries column-major, (K, numel, d).
+        ``outputs`` holds each output :meth:`numeric_objective_outputs` names at one pair, a CasADi matrix of its
+        shape; the result holds ``∂term/∂output`` for each, of the same shape. It is evaluated, never differentiated:
+        the chain rule with the graph's exact derivatives of those outputs gives the term's — a robust run's spreads
+        (inside the compiled spread function, :mod:`optim.problem.robust`) and :meth:`numeric_objective_gradient`.
+        QTT's κ₂ = σ₁/σ₆ of J_h has κ₂ (u₁v₁ᵀ/σ₁ − u₆v₆ᵀ/σ₆).
         """
         return None
 
@@ -310,7 +313,8 @@ class ModelProblem(Problem):
 
     def numeric_objective_gradient(self, name: str, outputs: Mapping[str, NDArray[np.float64]],
                                    jacobian) -> NDArray[np.float64] | None:
-        """The gradient of a numeric-only objective's active term: :meth:`numeric_objective_derivatives` at one pair.
+        """The gradient of a numeric-only objective's active term: :meth:`numeric_objective_output_gradients` at one
+        pair, times the exact Jacobians of those outputs.
 
         Parameters
         ----------
@@ -328,11 +332,17 @@ class ModelProblem(Problem):
         """
         if name not in self.numeric_objective_outputs():
             return None
+        import casadi as ca
+
         needed = self.numeric_objective_outputs()[name][1]
-        found = self.numeric_objective_derivatives(
-            name, {output: np.asarray(outputs[output])[None] for output in needed},
-            {output: np.asarray(jacobian(output))[None] for output in needed})
-        return None if found is None else np.asarray(found[0], dtype=float)
+        values = {output: np.asarray(outputs[output], dtype=float) for output in needed}
+        symbols = {output: ca.SX.sym(output, *(value.shape + (1, 1))[:2]) for output, value in values.items()}
+        found = self.numeric_objective_output_gradients(name, symbols)
+        if found is None:
+            return None
+        gradient = ca.Function("gradient", list(symbols.values()), [ca.vertcat(*(ca.vec(found[o]) for o in needed))])
+        at = np.asarray(gradient(*(ca.DM(values[o].reshape(symbols[o].shape)) for o in needed)), dtype=float).ravel()
+        return at @ np.vstack([np.asarray(jacobian(output), dtype=float) for output in needed])
 
     # -- derived -----------------------------------------------------------------------------
 

@@ -24,8 +24,10 @@ declared parameters), never a second model (docs/explanation/model_once.md):
   added to the problem's symbolic terms; IPOPT differentiates it again (second derivatives through the first).
 
 A numeric-only objective (QTT's 2-norm condition number) takes the spread of the model output it is
-(:meth:`~optim.problem.ModelProblem.numeric_objective_outputs`), its derivative from the exact derivatives of the
-outputs it is a function of (:meth:`~optim.problem.ModelProblem.numeric_objective_derivatives`, QTT's SVD formula).
+(:meth:`~optim.problem.ModelProblem.numeric_objective_outputs`) by the chain rule: its gradient with respect to the
+outputs it is a function of (:meth:`~optim.problem.ModelProblem.numeric_objective_output_gradients`, QTT's singular
+vector formula, in numpy from the nominal outputs) is an input of the compiled spread function, which differentiates
+⟨gradient, outputs⟩ with the other terms.
 Terms must be computed operating point by
 operating point (QTT's, the cables', GBT's; not a mean over poses or panels, as the section stiffness and
 the reflector's RMS are); :class:`RobustModel` checks it at set-up, a one-line error otherwise.
@@ -123,44 +125,42 @@ class _Term:
     shape: tuple[int, int]  #: its CasADi shape at one operating point
 
 
-def _weighted(column, z, positions: Sequence[int], scales):
+def _weighted(column, z, positions: Sequence[int], scales, reverse: bool = False):
     """The exact derivatives of a CasADi column along each uncertain input, weighted: ``J·diag(s)`` (numel, d).
 
-    Forward mode, one direction per uncertain input (its weight ``scales[j]`` at its position in ``z``), without
-    the Jacobian's columns of the inputs held at their nominal values. ``scales`` is a symbol, so that other widths
-    of the same inputs reuse the compiled function.
+    Forward mode by default: one direction per uncertain input (its weight ``scales[j]`` at its position in ``z``),
+    without the Jacobian's columns of the inputs held at their nominal values. With ``reverse``, one adjoint sweep
+    per entry of the column instead: a scalar's gradient costs a small multiple of the scalar whatever the number of
+    inputs (the cheap gradient principle; Griewank & Walther 2008, *Evaluating Derivatives*, §4.6), where forward
+    mode repeats the scalar's derivative graph once per input — for QTT's conditioning constraint, ‖J_h⁻¹‖_F through
+    the inverse's elimination, 3.4 k instructions against 18 k for 15 inputs. ``scales`` is a symbol, so that other
+    widths of the same inputs reuse the compiled function.
     """
     import casadi as ca
 
-    directions = ca.MX(z.numel(), len(positions))
+    symbol = type(z)  # SX or MX, as the model is
+    if reverse:
+        gradients = ca.jtimes(column, z, symbol.eye(column.numel()), True)  # (len(z), numel): one sweep per entry
+        rows = ca.vertcat(*(gradients[position, :] for position in positions))  # (d, numel)
+        return ca.transpose(rows) * ca.repmat(ca.transpose(scales), column.numel(), 1)
+    directions = symbol(z.numel(), len(positions))
     for j, position in enumerate(positions):
         directions[position, j] = scales[j]
     return ca.jtimes(column, z, directions)
 
 
-def combined_spread(weighted, measure: str, sum_directions, absolute, square_root):
-    """σ (or the box bound) from weighted derivatives, over the last axis of directions — the one formula for the
-    compiled spreads (CasADi's ``sum2``, ``fabs``, ``sqrt``) and a numeric-only objective's (numpy's).
+def combined_spread(weighted, measure: str):
+    """σ (or the box bound) of each row of weighted derivatives (numel, d), a CasADi matrix.
 
     ``q/√(q + ε²) = σ (1 − ε²/2σ² …)``, ``q = Σ (∂t/∂u·s)²``: σ to rounding where σ ≫ ε, exactly 0 where every weight
     is 0 (zero tolerances give the nominal run), and differentiable there, unlike √q.
     """
-    if measure == "worst_case_linear":
-        return sum_directions(absolute(weighted))
-    variance = sum_directions(weighted**2)
-    return variance / square_root(variance + SMOOTHING**2)
-
-
-def _spread(column, z, positions: Sequence[int], scales, measure: str):
-    """σ (or the box bound) of each entry of a CasADi column, from :func:`_weighted`."""
     import casadi as ca
 
-    return combined_spread(_weighted(column, z, positions, scales), measure, ca.sum2, ca.fabs, ca.sqrt)
-
-
-def numeric_spread(weighted: NDArray[np.float64], measure: str) -> NDArray[np.float64]:
-    """:func:`combined_spread` of weighted derivatives (…, d) in numpy (a numeric-only objective's)."""
-    return combined_spread(weighted, measure, lambda w: np.sum(w, axis=-1), np.abs, np.sqrt)
+    if measure == "worst_case_linear":
+        return ca.sum2(ca.fabs(weighted))
+    variance = ca.sum2(weighted**2)
+    return variance / ca.sqrt(variance + SMOOTHING**2)
 
 
 class RobustModel:
@@ -192,11 +192,10 @@ class RobustModel:
 
     # -- the spread function of one operating point ------------------------------------------
 
-    def _point_terms(self, z, point):
-        """The problem's active terms at one operating point, as CasADi matrices of ``(z, point)``."""
+    def _point_terms(self, z, outputs):
+        """The problem's active terms at one operating point, as CasADi matrices of ``z`` and the point function's
+        ``outputs`` there (in the order of its output names)."""
         problem = self.problem
-        outputs = self.model.function(z, point)
-        outputs = list(outputs) if isinstance(outputs, (list, tuple)) else [outputs]
         raw = PointOutputs(problem, zip(self.model.function.name_out(), outputs, strict=True))
         X = DesignVariables(problem, "terms", {name: z[j] for j, name in enumerate(problem.variable_names)})
         objective_terms, constraint_terms = problem.checked_terms(raw, X, CASADI)
@@ -221,33 +220,70 @@ class RobustModel:
 
     @cached_property
     def _functions(self):
-        """(spreads of every term at one point, their nominal values at one point, the term list): CasADi Functions."""
+        """(the spread function, the nominal terms at one point, the term list, the spreads alone for the NLP).
+
+        The spread function of ``(z, point, scales)`` returns every term's spread at that pair and, after them, the
+        point function's own outputs there: a robust evaluation is one compiled call, and the nominal outputs are the
+        model's own operations (bit for bit the problem's, tests/test_robust.py). A numeric-only objective's spread
+        is that of ⟨g, outputs⟩, ``g`` its gradient with respect to the outputs it is a function of
+        (:meth:`~optim.problem.ModelProblem.numeric_objective_output_gradients`, evaluated, not differentiated), the
+        outputs' derivatives taken in the forward sweeps with the other terms'.
+        """
         import casadi as ca
 
-        z = ca.MX.sym("z", len(self.model.names))
-        point = ca.MX.sym("point", self.points.shape[1])
-        scales = ca.MX.sym("scales", len(self.positions))
-        found = self._point_terms(z, point)
+        symbol = ca.SX if self.model.function.is_a("SXFunction") else ca.MX  # an SX model stays SX: faster to run
+        z = symbol.sym("z", len(self.model.names))
+        point = symbol.sym("point", self.points.shape[1])
+        scales = symbol.sym("scales", len(self.positions))
+        outputs = self.model.function(z, point)
+        outputs = list(outputs) if isinstance(outputs, (list, tuple)) else [outputs]
+        found = self._point_terms(z, outputs)
         terms = [term for term, _, _ in found]
-        columns = [ca.vec(ca.MX(value) if not isinstance(value, ca.MX) else value) for _, value, _ in found]
-        smooth = [column for column, (_, _, needed) in zip(columns, found, strict=True) if needed is None]
-        # one derivative of every term together: the forward sweeps share the model's graph
-        together = _spread(ca.vertcat(*smooth), z, self.positions, scales, self.spec.measure)
-        spreads, offset = [], 0
-        for column, (_, _, needed) in zip(columns, found, strict=True):
+        columns = [ca.vec(symbol(value) if not isinstance(value, symbol) else value) for _, value, _ in found]
+        gradients = []
+        for term, (_, _, needed) in zip(terms, found, strict=True):
             if needed is None:
-                spreads.append(together[offset:offset + column.numel()])
-                offset += column.numel()
-            else:  # a numeric-only objective: the weighted derivatives of the outputs its derivative needs
-                spreads.append(_weighted(ca.vertcat(*(ca.vec(v) for v in needed)), z, self.positions, scales))
+                gradients.append(None)
+                continue
+            named = dict(zip(self.outputs[term.name][1], needed, strict=True))
+            found_gradients = self.problem.numeric_objective_output_gradients(term.name, named)
+            if found_gradients is None:
+                raise self.problem.contract_error(
+                    "numeric_objective_output_gradients", f"objective '{term.name}' is in numeric_objective_outputs() "
+                    "but has no gradient; expected each output's gradient, a CasADi matrix of its shape")
+            gradients.append(ca.vertcat(*(ca.vec(found_gradients[name]) for name in named)))
+        # what is differentiated: each term, or for a numeric-only objective the outputs it is a function of
+        differentiated = [column if gradient is None else ca.vertcat(*(ca.vec(v) for v in needed))
+                          for column, gradient, (_, _, needed) in zip(columns, gradients, found, strict=True)]
+        # the terms with several entries by forward sweeps, together (the sweeps share the model's graph); each
+        # scalar term by one reverse sweep, which costs less than a forward sweep per input
+        modes = ["forward" if value.numel() > 1 else "reverse" for value in differentiated]
+        weighted = {}
+        for mode in ("forward", "reverse"):
+            group = [value for value, m in zip(differentiated, modes, strict=True) if m == mode]
+            if group:
+                together = _weighted(ca.vertcat(*group), z, self.positions, scales, reverse=mode == "reverse")
+                weighted[mode] = iter(ca.vertsplit(together, [0, *np.cumsum([v.numel() for v in group]).tolist()]))
+        spreads = []
+        for mode, gradient in zip(modes, gradients, strict=True):
+            rows = next(weighted[mode])
+            spreads.append(combined_spread(rows if gradient is None else ca.mtimes(gradient.T, rows),
+                                           self.spec.measure))
         names = [f"{t.kind}_{t.name}_{t.index}" for t in terms]
-        spread = ca.Function("robust_spreads", [z, point, scales], spreads, ["z", "point", "scales"], names)
+        model_names = list(self.model.function.name_out())
+        options = {"cse": True} if symbol is ca.SX else {}  # merges what the terms and the spreads both compute
+        spread = ca.Function("robust_spreads", [z, point, scales], [*spreads, *outputs], ["z", "point", "scales"],
+                             [*names, *(f"model_{name}" for name in model_names)], options)
+        # the NLP's: the spreads alone (its graph has the model's outputs already)
+        spread_only = ca.Function("robust_spread_terms", [z, point, scales], spreads, ["z", "point", "scales"], names,
+                                  options)
         nominal = ca.Function("robust_terms", [z, point], columns, ["z", "point"], names)
-        try:  # an SX model stays SX: smaller to compile, faster to run
-            spread, nominal = spread.expand(), nominal.expand()
-        except RuntimeError:  # pragma: no cover - a model with MX-only operations
-            pass
-        return spread, nominal, terms
+        if symbol is ca.MX:  # pragma: no cover - a model with MX-only operations stays MX
+            try:
+                spread, spread_only, nominal = spread.expand(), spread_only.expand(), nominal.expand()
+            except RuntimeError:
+                pass
+        return spread, nominal, terms, spread_only
 
     @property
     def terms(self) -> list[_Term]:
@@ -269,12 +305,22 @@ class RobustModel:
 
     # -- numeric ---------------------------------------------------------------------------
 
-    def spreads(self, X, n: int) -> list[NDArray[np.float64]]:
-        """Every term's spread at every design × operating point: arrays (n, M, numel) in :attr:`terms` order."""
+    def spreads(self, X, n: int) -> tuple[list[NDArray[np.float64]], dict[str, NDArray[np.float64]]]:
+        """Every term's spread at every design × operating point, and the point function's outputs, in one call.
+
+        Returns
+        -------
+        spreads : list of numpy.ndarray
+            Arrays (n, M, numel) in :attr:`terms` order.
+        raw : dict of str to numpy.ndarray
+            The nominal outputs by name, as :meth:`~optim.problem.ModelProblem.evaluate_points` gives them.
+        """
         from optim.batch import expand_pairs
 
         values = self.batch(*expand_pairs(self.z_of(X), self.points), self.spec.scales())
-        return [np.asarray(v, dtype=float).reshape(n, len(self.points), -1) for v in values]
+        spreads, outputs = values[:len(self.terms)], values[len(self.terms):]
+        return ([np.asarray(v, dtype=float).reshape(n, len(self.points), -1) for v in spreads],
+                self.problem.outputs_by_name(outputs, n))
 
     def aligned(self, term: _Term, spread: NDArray[np.float64], numeric: NDArray[np.float64]) -> NDArray[np.float64]:
         """A term's spreads (n, M, numel) in the layout of its numeric term array (n, …)."""
@@ -291,31 +337,7 @@ class RobustModel:
             "terms", f"{term.kind} '{term.name}' term {term.index + 1} has shape {shape[1:]} per design numerically "
             f"but {term.shape} at one operating point; a robust run needs terms computed point by point")
 
-    def output_spread(self, name: str, raw, weighted: NDArray[np.float64]) -> NDArray[np.float64]:
-        """A numeric-only objective's spread (n, M, 1) from its outputs' weighted derivatives (n, M, numel·d).
-
-        The problem's :meth:`~optim.problem.ModelProblem.numeric_objective_derivatives` turns the outputs'
-        derivatives into the objective's, at every pair at once.
-        """
-        n, m = weighted.shape[:2]
-        needed = self.outputs[name][1]
-        sizes = [int(np.prod(np.shape(raw[output])[2:])) for output in needed]
-        d = len(self.positions)
-        weighted = weighted.reshape(n * m, sum(sizes), d)
-        outputs, directions, start = {}, {}, 0
-        for output, size in zip(needed, sizes, strict=True):
-            outputs[output] = np.asarray(raw[output]).reshape(n * m, *np.shape(raw[output])[2:])
-            directions[output] = weighted[:, start:start + size]
-            start += size
-        with np.errstate(invalid="ignore", divide="ignore"):
-            derivatives = self.problem.numeric_objective_derivatives(name, outputs, directions)
-        if derivatives is None:
-            raise self.problem.contract_error(
-                "numeric_objective_derivatives", f"objective '{name}' is in numeric_objective_outputs() but has no "
-                "derivatives; expected an array (K, d)")
-        return numeric_spread(np.asarray(derivatives, dtype=float), self.spec.measure).reshape(n, m, 1)
-
-    def robust_values(self, raw, X, n: int):
+    def robust_values(self, X, n: int):
         """Every active objective and constraint of ``n`` designs, robust, and the nominal objectives.
 
         Returns
@@ -325,6 +347,7 @@ class RobustModel:
             and the nominal objectives (the problem's own values).
         """
         problem = self.problem
+        spreads, raw = self.spreads(X, n)
         objective_terms, constraint_terms = problem.numeric_terms(raw, X, n)
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
             undefined = problem.undefined_designs(raw, objective_terms)
@@ -334,11 +357,10 @@ class RobustModel:
             shifted_constraints = {name: list(terms) for name, terms in constraint_terms.items()}
             shifted_raw = None
             multiple = self.spec.multiple
-            for term, spread in zip(self.terms, self.spreads(X, n), strict=True):
+            for term, spread in zip(self.terms, spreads, strict=True):
                 if term.kind == "output":
                     output = self.outputs[term.name][0]
                     shifted_raw = PointOutputs(problem, raw) if shifted_raw is None else shifted_raw
-                    spread = self.output_spread(term.name, raw, spread)
                     shifted_raw[output] = raw[output] + self.signs[term.name] * multiple * self.aligned(
                         term, spread, raw[output])
                     continue
@@ -408,7 +430,7 @@ class RobustModel:
         points = self.problem.symbolic_points()
         m = len(points)
         z = ca.vertcat(x, ca.DM(self.parameter_nominals)) if len(self.parameter_nominals) else x
-        spreads = self._functions[0].map(m)(ca.repmat(z, 1, m), ca.DM(np.asarray(points, dtype=float).T),
+        spreads = self._functions[3].map(m)(ca.repmat(z, 1, m), ca.DM(np.asarray(points, dtype=float).T),
                                             ca.repmat(ca.DM(self.spec.scales()), 1, m))
         spreads = list(spreads) if isinstance(spreads, (list, tuple)) else [spreads]
         shifted = {"objective": {k: list(v) for k, v in objective_terms.items()},
@@ -484,7 +506,7 @@ class RobustProblemMixin:
 
     def _evaluate(self, X):
         n = len(next(iter(X.values()))) if X else 1
-        objectives, constraints, _ = self.robust_model.robust_values(self.evaluate_points(X), X, n)
+        objectives, constraints, _ = self.robust_model.robust_values(X, n)
         return objectives, constraints
 
     def symbolic_terms(self, x):

@@ -313,7 +313,7 @@ class UncertainModel:
         parts: list[list[NDArray[np.float64]]] = []
         for start in range(0, n, chunk):  # whole samples per call; one call unless the sample is very large
             parts.append(self.batch(*expand_pairs(Z[start:start + chunk], self.points)))
-        outputs = [np.concatenate(column) for column in zip(*parts, strict=True)]
+        outputs = parts[0] if len(parts) == 1 else [np.concatenate(column) for column in zip(*parts, strict=True)]
         return self.problem.outputs_by_name(outputs, n)
 
     def evaluate(self, Z: NDArray[np.float64]) -> tuple[dict[str, NDArray[np.float64]],
