@@ -25,9 +25,7 @@ import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
-
-import pandas as pd
+from typing import TYPE_CHECKING, Any, Literal
 
 from optim.api_studies import compare_fronts, pick_design, run_sweep, write_report
 from optim.api_values import (
@@ -49,6 +47,9 @@ from optim.errors import InputError, InputTypeError, shown
 from optim.problem import Problem
 from optim.problem.margins import design_findings
 from optim.solvers.base import Progress, ProgressCallback, Result
+
+if TYPE_CHECKING:  # pandas is imported where a table is built or read, not on a run's way in
+    import pandas as pd
 
 ConfigLike = str | Path | Mapping[str, Any] | LoadedConfig | Assembled
 Overrides = Mapping[str, Any] | Sequence[str] | None
@@ -185,6 +186,8 @@ class RunResult:
         >>> result.history[["generation", "evaluations", "front_size"]].values.tolist()
         [[1, 8, 1], [2, 16, 2]]
         """
+        import pandas as pd
+
         return pd.DataFrame(self.result.history)
 
     @property
@@ -202,6 +205,8 @@ class RunResult:
         >>> optim.run("configs/qtt.yaml", {"algorithm.pop_size": 8, "algorithm.termination": {"n_gen": 2}}).tables
         {}
         """
+        import pandas as pd
+
         return {name: pd.DataFrame(rows) for name, rows in self.result.tables.items()}
 
     @property

@@ -11,8 +11,6 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import pandas as pd
-
 from optim.api_values import (
     alpha_from,
     bounds_from,
@@ -31,6 +29,8 @@ from optim.api_values import (
 from optim.errors import InputError, InputTypeError, shown
 
 if TYPE_CHECKING:
+    import pandas as pd
+
     from optim.compare import Comparison, Front
     from optim.pick import Limit, RunFront
 
@@ -113,6 +113,8 @@ def compare_fronts(fronts: Sequence[str | Path | Front], *, senses: Mapping[str,
     {'seed-1': {'seed-6': 0.0}, 'seed-6': {'seed-1': 0.5}}
     >>> tmp.cleanup()
     """
+    import pandas as pd
+
     from optim.compare import Front, compare, load_fronts, parse_bounds
 
     given = senses_from(senses)

@@ -117,3 +117,61 @@ def store(library: Path, built: bytes) -> Path:
         tmp.write_bytes(built)
     atomic_write_text(digest_path(library), hashlib.sha256(built).hexdigest() + "\n")
     return library
+
+
+#: part of a cached graph's key: a graph saved by an earlier layout of the cache is not taken for one of this
+GRAPH_VERSION = "graph-1"
+
+
+def source_digest(sources: list[Path]) -> str:
+    """SHA-256 of ``sources`` — files, and every ``.py`` file under the folders among them (names and bytes, in
+    sorted order): what a cached graph was built by. The framework's and the models' sources take 7 ms."""
+    digest = hashlib.sha256()
+    for source in sorted({Path(s).resolve() for s in sources}):
+        for path in sorted(source.rglob("*.py")) if source.is_dir() else [source]:
+            digest.update(str(path).encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def cached_graph(key: str, sources: list[Path], build):
+    """``build()`` — a CasADi Function — saved in the cache and loaded from it the next time (5 ms against the
+    0.2 s QTT's graph takes to build), keyed by ``key`` (what the graph depends on besides the code: the problem,
+    its build switches), the CasADi version and :func:`source_digest` of ``sources``.
+
+    A loaded graph is the saved one, bit for bit (CasADi's serialisation; its C and its numbers are the same). A
+    file that does not load (damaged, or from another CasADi) is built again and replaced; a cache that cannot be
+    written costs only the build.
+    """
+    import casadi as ca
+
+    name = hashlib.sha256("\n".join([GRAPH_VERSION, ca.__version__, key, source_digest(sources)]).encode()).hexdigest()
+    path = jit_cache_dir() / "graphs" / f"{name[:32]}.casadi"
+    if path.is_file():
+        try:
+            return ca.Function.deserialize(path.read_text(encoding="utf-8"))
+        except (RuntimeError, OSError, UnicodeDecodeError):
+            pass  # built again below
+    function = build()
+    with contextlib.suppress(OSError):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(path, function.serialize())
+    return function
+
+
+def problem_graph(problem):
+    """A model-once problem's point function: :meth:`~optim.problem.ModelProblem.build_point_function`, through
+    :func:`cached_graph` when the problem gives a :meth:`~optim.problem.ModelProblem.point_function_key`, keyed by
+    it, the class, and the sources of the framework, the built-in models and the class's own file."""
+    cls = type(problem)
+    builder = next(c for c in cls.__mro__ if "build_point_function" in vars(c))
+    # a subclass that builds another graph is not served by its base's key, which cannot know its switches
+    key = problem.point_function_key() if "point_function_key" in vars(builder) else None
+    if key is None:
+        return problem.build_point_function()
+    import inspect
+
+    own = Path(inspect.getfile(cls)).resolve()
+    framework = Path(__file__).resolve().parent
+    sources = [framework, own, *([own.parent] if cls.__module__.startswith("optim.problems.") else [])]
+    return cached_graph(f"{cls.__module__}.{cls.__qualname__}:{key}", sources, problem.build_point_function)

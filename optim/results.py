@@ -14,10 +14,9 @@ import sys
 import time
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from optim.atomic import atomic_write_json, atomic_write_text, default_file_mode  # noqa: F401 - re-exported
 from optim.errors import InputError
@@ -35,6 +34,9 @@ from optim.run_directory import (  # noqa: F401 - the names and readers of a run
     read_run_info,
 )
 from optim.solvers.base import Result
+
+if TYPE_CHECKING:  # pandas is imported where a table is built or read, not on a run's way in
+    import pandas as pd
 
 
 def new_run_directory(root: Path, name: str, explicit: Path | None = None) -> Path:
@@ -86,6 +88,8 @@ def pareto_frame(problem: Problem, result: Result) -> pd.DataFrame:
     back); beside it, ``<variable>_designation`` names the row (``CHS 114.3x6.3``) and ``<variable>_<column>``
     gives each of its numbers (``leg_1_tube_outside_diameter_mm``), as the catalogue holds them.
     """
+    import pandas as pd
+
     columns: dict[str, Any] = {}
     text_columns: list[str] = []
     for j, variable in enumerate(problem.variables):
@@ -122,6 +126,8 @@ def git_commit() -> str | None:
 
 def versions() -> dict[str, str]:
     """run.json's ``versions``: what a checkpoint records (:func:`optim.checkpoint.library_versions`) and pandas."""
+    import pandas as pd
+
     from optim.checkpoint import library_versions
 
     return {**library_versions(), "pandas": pd.__version__}
@@ -137,6 +143,8 @@ def write_run(
     extra: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Write the four files of a run directory; return the run.json content."""
+    import pandas as pd
+
     io_start = time.perf_counter()
     from optim.checkpoint import inject_fault
 

@@ -25,15 +25,17 @@ import json
 import os
 import re
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
-import pandas as pd
 from pydantic import BaseModel, ConfigDict, Field, StrictStr, ValidationError, model_validator
 
 from optim.errors import InputError, key_text, names_text, shown
 from optim.schema import Float, Int, describe_validation_error, expected_choice, field_error
 from optim.yaml_reader import MAX_BYTES_VARIABLE, file_kind, max_config_bytes, read_bounded_file
+
+if TYPE_CHECKING:  # pandas is imported where a table is built or read, not on a run's way in
+    import pandas as pd
 
 PARETO_CSV = "pareto.csv"
 HISTORY_CSV = "history.csv"
@@ -289,6 +291,8 @@ def read_pandas_table(path: Path) -> pd.DataFrame:
     """A CSV of a run directory as pandas reads it (its numbers parsed as pandas parses them, so that a figure
     drawn from it is the one drawn before), bounded (:func:`check_table_file`); an empty table for an empty
     file, and one line for a file pandas cannot read."""
+    import pandas as pd
+
     path = Path(path)
     check_table_file(path)
     try:
@@ -303,6 +307,8 @@ def read_pandas_table(path: Path) -> pd.DataFrame:
 def check_numbers(table: pd.DataFrame, columns: list[str], path: Path, empty_cells: bool = False) -> None:
     """Refuse, naming the row and column, a cell of ``columns`` that is not a finite number (an empty cell is a
     value the run could not state: refused too, unless ``empty_cells``)."""
+    import pandas as pd
+
     for column in columns:
         given = table[column]
         values = pd.to_numeric(given, errors="coerce").to_numpy(float)
@@ -323,6 +329,8 @@ def read_history(path: Path) -> pd.DataFrame:
     """A history.csv a run may lack: its table as pandas reads it (:func:`read_pandas_table`), or an empty one
     when it is missing or empty; a cell of a column of :data:`HISTORY_NUMBERS` that is not a number is one line
     (an empty one is a hypervolume the run could not state, and stays NaN)."""
+    import pandas as pd
+
     path = Path(path)
     if not path.is_file():
         return pd.DataFrame()

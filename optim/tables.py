@@ -12,11 +12,14 @@ import math
 from collections import Counter
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from optim.errors import NUMBER, InputError, finite_number, key_text, parse_number
+
+if TYPE_CHECKING:  # pandas is imported where a table is built or read, not on a run's way in
+    import pandas as pd
 
 
 def read_csv_table(path: Path, label: str) -> pd.DataFrame:
@@ -24,6 +27,8 @@ def read_csv_table(path: Path, label: str) -> pd.DataFrame:
 
     ``label`` is how the file is named in messages (e.g. ``--from-csv results/…/pareto.csv``).
     """
+    import pandas as pd
+
     path = Path(path)
     if path.is_dir():
         raise InputError(f"{label}: is a directory, expected a CSV file")
@@ -69,6 +74,8 @@ def read_front_table(path: Path, label: str) -> tuple[pd.DataFrame, bool]:
     comma-separated, no header) is read with the columns ``f1…fk``; any other file as a CSV with a
     header (:func:`read_csv_table`).
     """
+    import pandas as pd
+
     path = Path(path)
     if path.is_file():
         try:

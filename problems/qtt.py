@@ -350,6 +350,11 @@ class QTTDimensionalProblem(ModelProblem):
         return design_pose_function(spectral="max_condition_number" in self.objective_names,
                                     accuracy=any(name in self.objective_names for name in ACCURACY_OBJECTIVES))
 
+    def point_function_key(self) -> str:
+        """The graph's two switches (its parameters are an input): cached between runs."""
+        return (f"spectral={'max_condition_number' in self.objective_names},"
+                f"accuracy={any(name in self.objective_names for name in ACCURACY_OBJECTIVES)}")
+
     @cached_property
     def poses(self) -> NDArray[np.float64]:
         """Sampled workspace poses (M, 6), SI."""

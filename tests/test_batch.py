@@ -63,3 +63,33 @@ def test_sparse_output_falls_back_to_casadi_map():
     values = np.arange(12.0).reshape(4, 3)
     out = batch(values)[0]
     np.testing.assert_array_equal(out, np.stack([np.diag(v) for v in values]))
+
+
+def test_a_keyed_point_function_is_cached_and_loaded_bit_for_bit(tmp_path, monkeypatch):
+    """QTT's graph is saved at its first build and loaded the next time (no rebuild), the same graph to the byte;
+    a damaged file is built again; a subclass that builds its own graph is never served by its base's key."""
+    import casadi as ca
+
+    from optim.problems.qtt import QTTDimensionalProblem
+
+    monkeypatch.setenv("OPTIM_CACHE", str(tmp_path))
+    built = QTTDimensionalProblem().point_function
+    saved = list((tmp_path / "jit" / "graphs").glob("*.casadi"))
+    assert len(saved) == 1
+    calls = []
+    monkeypatch.setattr(QTTDimensionalProblem, "build_point_function",
+                        lambda self: calls.append(1) or ca.Function("never", [], []))
+    loaded = QTTDimensionalProblem().point_function
+    assert calls == [] and loaded.serialize() == built.serialize()
+    saved[0].write_text("damaged", encoding="utf-8")
+    monkeypatch.undo()
+    monkeypatch.setenv("OPTIM_CACHE", str(tmp_path))
+    assert QTTDimensionalProblem().point_function.serialize() == built.serialize()
+
+    class Other(QTTDimensionalProblem):
+        def build_point_function(self):
+            calls.append(1)
+            return super().build_point_function()
+
+    Other().point_function
+    assert calls == [1]

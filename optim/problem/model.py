@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from optim.errors import ProblemDefinitionError, did_you_mean, parameters_overflow
+from optim.jit_cache import problem_graph
 from optim.ops import CASADI, NUMPY
 from optim.problem.base import Problem
 from optim.problem.mistakes import definition_site, mistakes_located
@@ -243,15 +244,12 @@ class ModelProblem(Problem):
         return {}
 
     def numeric_objective_output_gradients(self, name: str, outputs: Mapping[str, Any]) -> Mapping[str, Any] | None:
-        """The gradient of a numeric-only objective's term with respect to the outputs it is a function of, as CasADi
-        expressions (optional; default None).
-
-        ``outputs`` holds each output :meth:`numeric_objective_outputs` names at one pair, a CasADi matrix of its
-        shape; the result holds ``∂term/∂output`` for each, of the same shape. It is evaluated, never differentiated:
-        the chain rule with the graph's exact derivatives of those outputs gives the term's — a robust run's spreads
-        (inside the compiled spread function, :mod:`optim.problem.robust`) and :meth:`numeric_objective_gradient`.
-        QTT's κ₂ = σ₁/σ₆ of J_h has κ₂ (u₁v₁ᵀ/σ₁ − u₆v₆ᵀ/σ₆).
-        """
+        """The gradient of a numeric-only objective's term with respect to each output it is a function of, CasADi
+        expressions of ``outputs`` (those :meth:`numeric_objective_outputs` names, at one pair), each of its output's
+        shape (optional; default None). Evaluated, never differentiated: with the graph's exact derivatives of the
+        outputs it gives a robust run's spreads (:mod:`optim.problem.robust`) and a sensitivity's gradient
+        (:mod:`optim.problem.uncertain`).
+        QTT's κ₂ = σ₁/σ₆ of J_h has κ₂ (u₁v₁ᵀ/σ₁ − u₆v₆ᵀ/σ₆)."""
         return None
 
     def undefined_designs(self, raw: Mapping[str, Any], objective_terms: Mapping[str, list]
@@ -311,39 +309,6 @@ class ModelProblem(Problem):
         """
         return self.point_function, self.checked_shared_inputs()
 
-    def numeric_objective_gradient(self, name: str, outputs: Mapping[str, NDArray[np.float64]],
-                                   jacobian) -> NDArray[np.float64] | None:
-        """The gradient of a numeric-only objective's active term: :meth:`numeric_objective_output_gradients` at one
-        pair, times the exact Jacobians of those outputs.
-
-        Parameters
-        ----------
-        name : str
-            An objective of :meth:`numeric_objective_terms`.
-        outputs : mapping of str to numpy.ndarray
-            The point function's outputs at the active term's operating point, each in its own shape.
-        jacobian : callable
-            ``jacobian(output_name)``: the exact derivative of that output, vectorised column-major, with respect
-            to the study's inputs, shape (numel, n_inputs), from the CasADi graph.
-
-        Returns
-        -------
-        numpy.ndarray, shape (n_inputs,), or None (no derivative declared)
-        """
-        if name not in self.numeric_objective_outputs():
-            return None
-        import casadi as ca
-
-        needed = self.numeric_objective_outputs()[name][1]
-        values = {output: np.asarray(outputs[output], dtype=float) for output in needed}
-        symbols = {output: ca.SX.sym(output, *(value.shape + (1, 1))[:2]) for output, value in values.items()}
-        found = self.numeric_objective_output_gradients(name, symbols)
-        if found is None:
-            return None
-        gradient = ca.Function("gradient", list(symbols.values()), [ca.vertcat(*(ca.vec(found[o]) for o in needed))])
-        at = np.asarray(gradient(*(ca.DM(values[o].reshape(symbols[o].shape)) for o in needed)), dtype=float).ravel()
-        return at @ np.vstack([np.asarray(jacobian(output), dtype=float) for output in needed])
-
     # -- derived -----------------------------------------------------------------------------
 
     @cached_property
@@ -356,11 +321,17 @@ class ModelProblem(Problem):
         """
         try:
             with mistakes_located(type(self), "build_point_function"):
-                function = self.build_point_function()
+                function = problem_graph(self)
         except OverflowError as exc:  # Python floats of the parameters (1e300 squared) raise where numpy gives inf
             raise parameters_overflow(self.source, self.name, self.parameters.model_dump(), exc) from None
         self._check_point_function(function)
         return function
+
+    def point_function_key(self) -> str | None:
+        """What :meth:`build_point_function`'s graph depends on besides the code (optional; default None: built each
+        time). With a key the graph is cached (:func:`optim.jit_cache.problem_graph`); it must name every switch and
+        constant the build reads (parameters that enter as inputs need not be). QTT's: its two switches."""
+        return None
 
     def contract_error(self, method: str, text: str) -> ProblemDefinitionError:
         """A :class:`ProblemDefinitionError` that names the class's file and the method at fault."""

@@ -17,7 +17,7 @@ parameters the inputs are bit for bit the problem's own. No formula is written t
   CasADi symbols, and CasADi differentiates it exactly (:meth:`UncertainModel.linearisation`): the value
   and gradient of each objective's and constraint's active term — the term whose worst is the value, by the
   aggregation rule of :mod:`optim.problem.terms`. An objective computed in numpy only (QTT's 2-norm condition
-  number) gets its gradient from :meth:`~optim.problem.ModelProblem.numeric_objective_gradient`, given the exact
+  number) gets its gradient from :meth:`UncertainModel.numeric_objective_gradient`, given the exact
   Jacobians of the outputs at its active operating point.
 
 A parameter that :meth:`terms` reads from ``self.parameters`` directly (a limit that normalises a constraint)
@@ -410,7 +410,7 @@ class UncertainModel:
             if not shape or shape[0] != len(self.points):
                 break  # a term not over the operating points: no point to differentiate at
             point = int(np.unravel_index(offset, shape)[0])
-            gradient = problem.numeric_objective_gradient(name, self.point_outputs(z0, point),
+            gradient = self.numeric_objective_gradient(name, self.point_outputs(z0, point),
                                                           lambda output, at=point: self.output_jacobian(z0, at, output))
             if gradient is None:
                 break
@@ -419,6 +419,39 @@ class UncertainModel:
         return Linearised(name, "objective", float(flat[tied[0]]), np.array(gradients) if known else None, None,
                           len(flat), "max" if sense == "min" else "min",
                           "numeric_objective_gradient" if known else "none")
+
+    def numeric_objective_gradient(self, name: str, outputs: Mapping[str, NDArray[np.float64]],
+                                   jacobian) -> NDArray[np.float64] | None:
+        """The gradient of a numeric-only objective's active term: the problem's
+        :meth:`~optim.problem.ModelProblem.numeric_objective_output_gradients` at one pair, times the exact Jacobians
+        of those outputs.
+
+        Parameters
+        ----------
+        name : str
+            An objective of :meth:`~optim.problem.ModelProblem.numeric_objective_terms`.
+        outputs : mapping of str to numpy.ndarray
+            The point function's outputs at the active term's operating point, each in its own shape.
+        jacobian : callable
+            ``jacobian(output_name)``: the exact derivative of that output, vectorised column-major, with respect
+            to the study's inputs, shape (numel, n_inputs), from the CasADi graph.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_inputs,), or None (no derivative declared)
+        """
+        problem = self.problem
+        if name not in problem.numeric_objective_outputs():
+            return None
+        needed = problem.numeric_objective_outputs()[name][1]
+        values = {output: np.asarray(outputs[output], dtype=float) for output in needed}
+        symbols = {output: ca.SX.sym(output, *(value.shape + (1, 1))[:2]) for output, value in values.items()}
+        found = problem.numeric_objective_output_gradients(name, symbols)
+        if found is None:
+            return None
+        gradient = ca.Function("gradient", list(symbols.values()), [ca.vertcat(*(ca.vec(found[o]) for o in needed))])
+        at = np.asarray(gradient(*(ca.DM(values[o].reshape(symbols[o].shape)) for o in needed)), dtype=float).ravel()
+        return at @ np.vstack([np.asarray(jacobian(output), dtype=float) for output in needed])
 
     def point_outputs(self, z0: NDArray[np.float64], point: int) -> dict[str, NDArray[np.float64]]:
         """The point function's outputs at ``z0`` and operating point ``point``, each in its own shape."""

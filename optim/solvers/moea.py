@@ -23,14 +23,12 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from pymoo.algorithms.moo.moead import ParallelMOEAD
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.algorithm import Algorithm
 from pymoo.core.duplicate import DefaultDuplicateElimination
 from pymoo.operators.crossover.sbx import SBX
 from pymoo.operators.mutation.pm import PM
 from pymoo.operators.sampling.rnd import FloatRandomSampling
-from scipy.spatial.distance import cdist
 
 from optim import interrupts
 from optim.checkpoint import Checkpoint, inject_fault
@@ -100,9 +98,11 @@ def build_algorithm(settings: PopulationSettings, n_obj: int, repair=None) -> Al
                      survival=RankAndCrowdingOnArrays(),
                      eliminate_duplicates=_duplicate_elimination(settings.eliminate_duplicates), **kwargs, **extra)
     if isinstance(settings, MOEADSettings):
+        from optim.solvers.moead import ConstrainedMOEAD, decomposition
+
         return ConstrainedMOEAD(
             reference_directions(settings.reference_directions, n_obj), n_neighbors=settings.neighbour_count(n_obj),
-            prob_neighbor_mating=settings.prob_neighbor_mating, decomposition=_decomposition(settings.decomposition),
+            prob_neighbor_mating=settings.prob_neighbor_mating, decomposition=decomposition(settings.decomposition),
             sampling=sampling, crossover=crossover, mutation=mutation, **extra,
         )
     common = {"sampling": sampling, "crossover": crossover, "mutation": mutation,
@@ -154,50 +154,15 @@ def reference_directions(settings: ReferenceDirections, n_obj: int) -> np.ndarra
     return get_reference_directions("energy", n_obj, settings.n_points)
 
 
-def _decomposition(name: str):
-    """MOEA/D's scalarisation; None lets pymoo choose (Tchebicheff for 2 objectives, PBI for more)."""
-    if name == "tchebicheff":
-        from pymoo.decomposition.tchebicheff import Tchebicheff
+def __getattr__(name: str):
+    """``ConstrainedMOEAD`` where a checkpoint of an earlier version pickled it: it lives in
+    :mod:`optim.solvers.moead`, imported only for MOEA/D (its pymoo module imports scipy.spatial, a quarter of a
+    second that a default run's start would otherwise pay)."""
+    if name == "ConstrainedMOEAD":
+        from optim.solvers.moead import ConstrainedMOEAD
 
-        return Tchebicheff()
-    if name == "pbi":
-        from pymoo.decomposition.pbi import PBI
-
-        return PBI()
-    if name == "weighted-sum":
-        from pymoo.decomposition.weighted_sum import WeightedSum
-
-        return WeightedSum()
-    return None
-
-
-class ConstrainedMOEAD(ParallelMOEAD):
-    """pymoo's batch MOEA/D with constraints: an offspring replaces a neighbour that violates them more,
-    or as much and has a worse decomposed value (Deb's feasibility rule).
-
-    pymoo's MOEA/D asserts that the problem has no constraints; its ``_replace`` carries the same
-    idea commented out (the parameter-less penalty). Without constraints every violation is 0 and
-    the rule is pymoo's: replace where the offspring's decomposed value is lower.
-    """
-
-    def _setup(self, problem, **kwargs):
-        from pymoo.algorithms.moo.moead import default_decomp
-
-        self.pop_size = len(self.ref_dirs)
-        # the neighbourhood includes the subproblem itself, as in pymoo
-        distances = cdist(self.ref_dirs, self.ref_dirs)
-        self.neighbors = np.argsort(distances, axis=1, kind="quicksort")[:, : self.n_neighbors]
-        if self.decomposition is None:
-            self.decomposition = default_decomp(problem)
-
-    def _replace(self, k, off):
-        pop = self.pop
-        N = self.neighbors[k]
-        FV = self.decomposition.do(pop[N].get("F"), weights=self.ref_dirs[N, :], ideal_point=self.ideal)
-        off_FV = self.decomposition.do(off.F[None, :], weights=self.ref_dirs[N, :], ideal_point=self.ideal)
-        CV, off_CV = pop[N].get("CV")[:, 0], off.CV[0]
-        better = (off_CV < CV) | ((off_CV == CV) & (off_FV < FV))
-        pop[N[np.where(better)[0]]] = off
+        return ConstrainedMOEAD
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _feasible_front(pop_X, pop_F, pop_G):
