@@ -341,3 +341,28 @@ def test_a_population_interrupted_while_its_first_evaluation_runs_gives_an_empty
     problem = assemble(CONFIG, []).problem
     unevaluated = Population.new("X", np.tile(problem.xl, (4, 1)))
     assert _final_designs(problem, SimpleNamespace(pop=unevaluated)).shape == (0, problem.n_var)
+
+
+@pytest.mark.parametrize("name", ["tnk", "zdt1"])
+def test_the_array_tournament_and_evaluator_are_pymoos_to_the_bit(name):
+    """NSGA-II with optim.solvers.arrays' evaluator and tournament ends with pymoo's own final population, bit for
+    bit, on a constrained problem (TNK: infeasible pairs and violation ties) and an unconstrained one (ZDT1: crowding
+    ties at the extremes, drawn from the generator) — the same draws in the same order."""
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.operators.selection.tournament import TournamentSelection
+    from pymoo.optimize import minimize
+    from pymoo.problems import get_problem
+
+    from optim.solvers.arrays import ArrayEvaluator, binary_tournament
+
+    problem = get_problem(name)
+    runs = []
+    for arrays in (False, True):
+        extra = {"selection": TournamentSelection(func_comp=binary_tournament), "evaluator": ArrayEvaluator()} \
+            if arrays else {}
+        found = minimize(problem, NSGA2(pop_size=40, **extra), ("n_gen", 30), seed=3)
+        runs.append(found.algorithm.pop)
+    pymoo_pop, array_pop = runs
+    for key in ("X", "F", "CV"):
+        assert np.array_equal(pymoo_pop.get(key), array_pop.get(key)), key
+    assert np.array_equal(pymoo_pop.get("crowding"), array_pop.get("crowding"))

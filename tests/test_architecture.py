@@ -40,7 +40,7 @@ LAYERS: dict[str, tuple[str, ...]] = {
     "results": ("optim.results", "optim.run_directory"),
     "solvers": ("optim.checkpoint", "optim.solvers", "optim.solvers.base", "optim.solvers.compiled_derivatives",
                 "optim.solvers.generation_hypervolume", "optim.solvers.hybrid", "optim.solvers.mixed_integer",
-                "optim.solvers.moea", "optim.solvers.moead",
+                "optim.solvers.arrays", "optim.solvers.moea", "optim.solvers.moead",
                 "optim.solvers.nlp", "optim.solvers.population_checkpoint", "optim.solvers.survival"),
     "config": ("optim.config", "optim.examples", "optim.solver_settings", "optim.tolerance_spec"),
     "problems": ("optim.problems.*",),

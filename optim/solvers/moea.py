@@ -29,6 +29,7 @@ from pymoo.core.duplicate import DefaultDuplicateElimination
 from pymoo.operators.crossover.sbx import SBX
 from pymoo.operators.mutation.pm import PM
 from pymoo.operators.sampling.rnd import FloatRandomSampling
+from pymoo.operators.selection.tournament import TournamentSelection
 
 from optim import interrupts
 from optim.checkpoint import Checkpoint, inject_fault
@@ -45,6 +46,7 @@ from optim.solver_settings import (
     SMSEMOASettings,
     check_objectives,
 )
+from optim.solvers.arrays import ArrayEvaluator, binary_tournament
 from optim.solvers.base import Progress, ProgressCallback, Result
 from optim.solvers.generation_hypervolume import record_generation_hypervolume
 from optim.solvers.population_checkpoint import restore_state, save_state
@@ -95,8 +97,9 @@ def build_algorithm(settings: PopulationSettings, n_obj: int, repair=None) -> Al
         if settings.n_offsprings is not None:
             kwargs["n_offsprings"] = settings.n_offsprings
         return NSGA2(pop_size=settings.pop_size, sampling=sampling, crossover=crossover, mutation=mutation,
-                     survival=RankAndCrowdingOnArrays(),
-                     eliminate_duplicates=_duplicate_elimination(settings.eliminate_duplicates), **kwargs, **extra)
+                     selection=TournamentSelection(func_comp=binary_tournament), survival=RankAndCrowdingOnArrays(),
+                     eliminate_duplicates=_duplicate_elimination(settings.eliminate_duplicates),
+                     evaluator=ArrayEvaluator(), **kwargs, **extra)
     if isinstance(settings, MOEADSettings):
         from optim.solvers.moead import ConstrainedMOEAD, decomposition
 
@@ -110,7 +113,6 @@ def build_algorithm(settings: PopulationSettings, n_obj: int, repair=None) -> Al
               "n_offsprings": settings.n_offsprings, **extra}
     if isinstance(settings, NSGA3Settings):
         from pymoo.algorithms.moo.nsga3 import NSGA3
-        from pymoo.operators.selection.tournament import TournamentSelection
 
         return NSGA3(reference_directions(settings.reference_directions, n_obj), pop_size=settings.pop_size,
                      selection=TournamentSelection(func_comp=nsga3_tournament), **common)
