@@ -91,5 +91,5 @@ def test_a_keyed_point_function_is_cached_and_loaded_bit_for_bit(tmp_path, monke
             calls.append(1)
             return super().build_point_function()
 
-    Other().point_function
+    assert Other().point_function.name_out() == QTTDimensionalProblem().point_function.name_out()
     assert calls == [1]
