@@ -11,9 +11,11 @@ from __future__ import annotations
 
 import ctypes
 import hashlib
+import itertools
 import os
 import subprocess
 import tempfile
+import time
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -142,6 +144,9 @@ class BatchFunction:
             except (RuntimeError, OSError, AttributeError):
                 self.function, self._columns = function, None
         self.n_threads = n_threads or int(os.environ.get("OPTIM_THREADS") or 0) or default_threads()
+        # threads chosen by measurement unless the caller or OPTIM_THREADS fixed them (ThreadChoice)
+        fixed = bool(n_threads or os.environ.get("OPTIM_THREADS"))
+        self._threads = ThreadChoice(self.n_threads) if self.n_threads > 1 and not fixed else None
         self._maps: dict[tuple[int, tuple[int, ...]], ca.Function] = {}
 
     def __getstate__(self):
@@ -204,14 +209,27 @@ class BatchFunction:
 
     #: fewer columns than this per thread are not worth a thread's start (about 20 µs)
     MIN_COLUMNS_PER_THREAD = 64
+    #: blocks per thread of one call: the threads take the next block as they finish one, so that a thread whose core
+    #: another process shares takes fewer blocks instead of holding the call back (a static split waits for it)
+    BLOCKS_PER_THREAD = 4
 
     def _run_columns(self, k: int, args, shared, out) -> None:
-        """Evaluate all ``k`` columns with the compiled C loop, in up to ``n_threads`` threads."""
+        """Evaluate all ``k`` columns with the compiled C loop, in up to ``n_threads`` threads.
+
+        The columns are cut into contiguous blocks (:data:`BLOCKS_PER_THREAD` per thread, at least
+        :data:`MIN_COLUMNS_PER_THREAD` columns each) that the threads take in turn from a shared counter: on a machine
+        where another process holds a core, the thread on it does less of the work, and two threads are never much
+        slower than one (``optim bench``, the busy-core row). Each column is the same compiled code whoever runs it.
+        """
         n_in, n_out = len(args), len(out)
         in_step = (ctypes.c_longlong * n_in)(*(0 if i in shared else arg.shape[1] for i, arg in enumerate(args)))
         out_step = (ctypes.c_longlong * n_out)(*(result[0].size for result in out))
         threads = max(1, min(self.n_threads, k // self.MIN_COLUMNS_PER_THREAD))
-        bounds = np.linspace(0, k, threads + 1).astype(int)
+        trial = self._threads.next_count() if self._threads is not None and threads > 1 else None
+        threads = min(trial, threads) if trial is not None else threads
+        blocks = max(1, min(threads * self.BLOCKS_PER_THREAD, k // self.MIN_COLUMNS_PER_THREAD))
+        started = time.perf_counter()
+        bounds = np.linspace(0, k, blocks + 1).astype(int)
 
         def block(start: int, stop: int) -> int:
             inputs = (ctypes.c_void_p * n_in)(*(arg.ctypes.data if i in shared else arg[start:].ctypes.data
@@ -221,10 +239,20 @@ class BatchFunction:
 
         if threads == 1:
             flags = [block(0, k)]
-        else:  # the caller's thread takes the first block, the pool the others
+        else:  # the caller's thread works too; next() on a count is atomic under the GIL
+            taken = itertools.count()
+
+            def work() -> int:
+                flag = 0
+                while (j := next(taken)) < blocks:
+                    flag = max(flag, block(int(bounds[j]), int(bounds[j + 1])))
+                return flag
+
             pool = _thread_pool(threads - 1)
-            futures = [pool.submit(block, a, b) for a, b in zip(bounds[1:-1], bounds[2:], strict=True)]
-            flags = [block(bounds[0], bounds[1]), *(future.result() for future in futures)]
+            futures = [pool.submit(work) for _ in range(threads - 1)]
+            flags = [work(), *(future.result() for future in futures)]
+        if trial is not None:
+            self._threads.record(trial, (time.perf_counter() - started) / k)
         if any(flags):
             raise RuntimeError(f"{self.function.name()}: the compiled model failed (flag {max(flags)})")
 
@@ -241,6 +269,47 @@ class BatchFunction:
 
 
 _POOL: dict[str, object] = {}
+
+
+class ThreadChoice:
+    """How many threads the column loop uses, chosen by measuring: threads that never cost.
+
+    Two threads are faster on a quiet machine (1.26× for the default QTT run here) but not when another process
+    holds the second core. So the calls alternate between all threads and one for :data:`TRIALS` pairs, and the
+    faster per column (median) is kept for the next :data:`KEEP` calls, then measured again — a busy spell that
+    starts later is seen within those calls. The numbers do not depend on the choice (every column is the same
+    compiled code); only the time does.
+    """
+
+    #: calls with all threads and with one, alternating, per measurement
+    TRIALS = 3
+    #: calls that use the choice before it is measured again
+    KEEP = 60
+
+    def __init__(self, most: int) -> None:
+        self.most = most
+        self.chosen = most
+        self._times: dict[int, list[float]] = {most: [], 1: []}
+        self._calls = 0
+
+    def next_count(self) -> int:
+        """The thread count of the next call: a trial while measuring, else the choice."""
+        self._calls += 1
+        cycle = (self._calls - 1) % (2 * self.TRIALS + self.KEEP)
+        if cycle < 2 * self.TRIALS:
+            return self.most if cycle % 2 == 0 else 1
+        return self.chosen
+
+    def record(self, threads: int, seconds_per_column: float) -> None:
+        """A trial call's time; after the last trial of a measurement, the faster count is chosen."""
+        cycle = (self._calls - 1) % (2 * self.TRIALS + self.KEEP)
+        if cycle >= 2 * self.TRIALS:
+            return
+        self._times[threads].append(seconds_per_column)
+        if cycle == 2 * self.TRIALS - 1:
+            medians = {count: float(np.median(values)) for count, values in self._times.items()}
+            self.chosen = self.most if medians[self.most] <= medians[1] else 1
+            self._times = {self.most: [], 1: []}
 
 
 def _thread_pool(size: int):

@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import json
 import statistics
-import tempfile
 import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -42,7 +41,7 @@ from numpy.typing import NDArray
 
 from optim.ops import NUMPY
 from optim.problem import ModelProblem, Problem
-from optim.timing import REPEATS, PairedRatio, median_time, paired_timings, speed_text
+from optim.timing import PairedRatio, busy_warning, cores, load_average, median_time, paired_timings, speed_text
 
 #: design × point pairs the elementwise baseline is timed over (at least one design)
 LOOP_PAIRS = 1000
@@ -207,60 +206,19 @@ def bench_robust(n_designs: int = 100) -> list[str]:
 
 def bench_peer(n_designs: int = 100) -> list[str]:
     """The batch path against the honest baseline (:mod:`optim.peer`: a vectorised numpy pymoo Problem of the same
-    QTT objectives, numpy SVD for κ₂) on one population, medians of interleaved repeats."""
+    QTT objectives, numpy SVD for κ₂) on one population, in alternating rounds of blocks of calls (numpy's BLAS
+    threads keep spinning after the peer's calls and would take the second thread's core from calls interleaved
+    one by one: 9.8 against 7.8 ms here)."""
     from optim.peer import QTTPeerProblem
     from optim.problems.qtt import QTTDimensionalProblem
 
     problem = QTTDimensionalProblem()
     peer = QTTPeerProblem(problem)
     X = random_designs(problem, n_designs)
-    actions = {"project": lambda: problem.evaluate(X), "peer": lambda: peer.evaluate(X)}
-    times: dict[str, list[float]] = {name: [] for name in actions}
-    # alternating blocks, the first call of each block not timed: numpy's BLAS threads keep spinning for a
-    # while after the peer's calls and take the core the batch path's second thread would use, so calls
-    # interleaved one by one time the project 25 % slow (9.8 against 7.8 ms here)
-    for _ in range(REPEATS):
-        for name, action in actions.items():
-            action()
-            for _ in range(3):
-                start = time.perf_counter()
-                action()
-                times[name].append(time.perf_counter() - start)
-    project, baseline = (statistics.median(times[k]) for k in ("project", "peer"))
-    return [f"{'qtt':<14} {'batch vs vectorised numpy peer':<36} {speed_text(project, baseline, 10)} "
-            f"({project * 1e3:.1f} ms against {baseline * 1e3:.1f} ms per population of {n_designs})"]
-
-
-def bench_run_against_peer() -> list[str]:
-    """The default QTT run against NSGA-II (pymoo's defaults, pop 100 × 200, seed 1) on the numpy peer: wall time of
-    each solve, and the hypervolume of both fronts under qtt.yaml's bounds (they should agree)."""
-    from pymoo.algorithms.moo.nsga2 import NSGA2
-    from pymoo.optimize import minimize
-
-    from optim.assembly import assemble_loaded
-    from optim.config import validate_config
-    from optim.indicators import bounded_hypervolume
-    from optim.peer import QTTPeerProblem
-    from optim.runner import run_in_memory
-
-    loaded = assemble_loaded(validate_config(qtt_run_config("results"), "<bench qtt>"))
-    problem = loaded.problem
-    walls = {"project": [], "peer": []}
-    fronts = {}
-    for _ in range(2):  # alternating, so that the machine's load falls on both alike
-        start = time.perf_counter()
-        result, _, _ = run_in_memory(loaded)
-        walls["project"].append(time.perf_counter() - start)
-        fronts["project"] = result.F
-        start = time.perf_counter()
-        found = minimize(QTTPeerProblem(problem), NSGA2(pop_size=100), ("n_gen", 200), seed=1)
-        walls["peer"].append(time.perf_counter() - start)
-        fronts["peer"] = found.F
-    ideal, nadir = problem.hypervolume_bounds
-    hv = {k: bounded_hypervolume(F, ideal, nadir) for k, F in fronts.items()}  # both objectives minimised
-    project, peer = min(walls["project"]), min(walls["peer"])
-    return [f"run qtt        vs NSGA-II on the numpy peer {speed_text(project, peer, 8)} ({project:.2f} s against "
-            f"{peer:.2f} s; hypervolume {hv['project']:.6f} against {hv['peer']:.6f})"]
+    ratio = PairedRatio.of(paired_timings({"project": lambda: problem.evaluate(X), "peer": lambda: peer.evaluate(X)}),
+                           "project", "peer")
+    return [f"{'qtt':<14} {'batch vs vectorised numpy peer':<36} {ratio.text(10)}; {ratio.measured * 1e3:.1f} ms "
+            f"against {ratio.baseline * 1e3:.1f} ms per population of {n_designs}"]
 
 
 # -------------------------------------------------------------------------------------------------
@@ -272,24 +230,6 @@ def qtt_run_config(output_root: str | Path) -> dict[str, Any]:
     as reference design, NSGA-II 100 × 200 generations, seed 1), writing under ``output_root``."""
     raw = example_config("qtt.yaml")
     return {**raw, "output": {**(raw.get("output") or {}), "root": str(output_root)}}
-
-
-def bench_run() -> list[str]:
-    """End-to-end default QTT run: evaluation, the solver's own work and I/O, from run.json."""
-    from optim.assembly import assemble_loaded
-    from optim.config import validate_config
-    from optim.runner import execute_run
-
-    with tempfile.TemporaryDirectory() as work:
-        loaded = assemble_loaded(validate_config(qtt_run_config(work), "<bench qtt>"))
-        pop, n_gen = loaded.config.algorithm.pop_size, loaded.config.algorithm.termination.n_gen
-        started = time.time()
-        _, _, info = execute_run(loaded, Path(work) / "run", started=started)
-        wall = time.time() - started
-    t = info["timings_s"]
-    other = 1 - (t["evaluation"] + t["solver"] + t["io"]) / wall
-    return [f"run qtt        {pop} × {n_gen} gen, wall {wall:.2f} s: evaluation {t['evaluation'] / wall:.0%}, "
-            f"solver {t['solver'] / wall:.0%}, I/O {t['io'] / wall:.1%}, other {other:.0%}"]
 
 
 def example_config(name: str, **replace: Any) -> dict[str, Any]:
@@ -343,25 +283,28 @@ def bench_solvers() -> list[str]:
 
 
 def bench_scaling() -> list[str]:
-    """Throughput and peak memory against population size and workspace samples (QTT)."""
+    """Time per design-pose and peak memory as the work grows (QTT): the workspace's poses 1×, 7.4× and 31× (corners,
+    then the grid sampling with 3 and 4 points per axis, bracketing issue 31's 16×), the population 1× and 4× —
+    alternating rounds, each case's time per design-pose against the 1× case's; peak memory of a fresh process."""
     from optim.problems.qtt import QTTDimensionalProblem
 
+    cases = {"corners": ({"sampling": "corners"}, 100), "grid 3^5": ({"sampling": "grid", "points_per_axis": 3}, 100),
+             "grid 4^5": ({"sampling": "grid", "points_per_axis": 4}, 100), "pop 400": ({"sampling": "corners"}, 400)}
+    problems = {label: QTTDimensionalProblem({"workspace": workspace}) for label, (workspace, _) in cases.items()}
+    designs = {label: random_designs(problems[label], n) for label, (_, n) in cases.items()}
+    pairs = {label: n * points_per_design(problems[label]) for label, (_, n) in cases.items()}
+    times = paired_timings({label: (lambda p=problems[label], X=designs[label]: p.evaluate(X)) for label in cases},
+                           rounds=3, repeats=3)
+    per_pair = {label: [t / pairs[label] for t in values] for label, values in times.items()}
+    memory = {label: peak_rss_mib(workspace, n) for label, (workspace, n) in cases.items()}
     lines = []
-    problem = QTTDimensionalProblem()
-    m = points_per_design(problem)
-    for n in (50, 100, 200, 400, 800):
-        X = random_designs(problem, n)
-        seconds = median_time(lambda X=X: problem.evaluate(X), repeats=3)
-        lines.append(f"scaling        pop {n:>4} × {m} poses   {n * m / seconds:>12,.0f} design-poses/s")
-    samplings = [("corners", {"sampling": "corners"})] + [
-        (f"grid {k}^5", {"sampling": "grid", "points_per_axis": k}) for k in (3, 4, 5)]
-    for label, workspace in samplings:
-        p = QTTDimensionalProblem({"workspace": workspace})
-        m = points_per_design(p)
-        X = random_designs(p, 100)
-        seconds = median_time(lambda p=p, X=X: p.evaluate(X), repeats=3)
-        lines.append(f"scaling        pop  100 × {m:>4} poses ({label:<8}) "
-                     f"{100 * m / seconds:>12,.0f} design-poses/s, peak RSS {peak_rss_mib(workspace):,.0f} MiB")
+    for label, (_, n) in cases.items():
+        m = points_per_design(problems[label])
+        ratio = PairedRatio.of(per_pair, label, "corners")
+        against = "the 1× case" if label == "corners" else f"{ratio.text(0)} than 1×"
+        lines.append(f"scaling        pop {n:>4} × {m:>4} poses ({label:<8}) "
+                     f"{statistics.median(per_pair[label]) * 1e6:6.2f} µs per design-pose, {against}; "
+                     f"peak RSS {memory[label]:,.0f} MiB")
     return lines
 
 
@@ -386,77 +329,6 @@ def peak_rss_mib(workspace: Mapping[str, object], n_designs: int = 100) -> float
     done = subprocess.run([sys.executable, "-c", code, json.dumps(dict(workspace))], capture_output=True, text=True,
                           check=True, timeout=600)
     return int(done.stdout.split()[-1]) / 1024  # KiB
-
-
-#: rounds of alternating pairs (one worker, then two) of every sweep variant; the median pair's ratio is reported
-SWEEP_REPEATS = 3
-#: fixed pure-Python work (about 1.5 s here) run as one process and as two at once: the machine's own scaling
-#: from one core to two, which no two-worker sweep can exceed (on this machine the host shares the second core)
-CPU_BURN = "s = 0\nfor i in range(15_000_000):\n    s += i"
-
-
-def bench_sweeps(repeats: int = SWEEP_REPEATS) -> list[str]:
-    """The packaged sweep ``sweeps/qtt_seeds.yaml`` (6 cases of 0.6-1.7 s on two cores) as a user types it, ``python -m
-    optim sweep … --workers 1`` against ``--workers 2``, each a fresh process (its imports, the workers' start and
-    exit included): the local process pool by default (one worker evaluates on every core, two share them); with
-    one model thread per worker (``OPTIM_THREADS=1``: the processes' own scaling, as when one worker was one
-    core); on a Dask LocalCluster. Beside them the machine's own scaling (:data:`CPU_BURN`: two copies at once
-    against one, as throughput). Each round runs every pair once, one worker then two, so that the load of the
-    machine falls on all alike; the median of ``repeats`` ratios is reported with its range."""
-    import os
-    import subprocess
-    import sys
-
-    from optim.examples import example_path
-
-    sweep = str(example_path("sweeps/qtt_seeds.yaml"))
-    try:
-        import distributed  # noqa: F401 - only whether the Dask row can run
-        variants: tuple[tuple[str, str | None], ...] = (("local", None), ("local", "1"), ("dask", None))
-    except ImportError:
-        variants = (("local", None), ("local", "1"))
-    labels = {("local", None): "local", ("local", "1"): "local, 1 thread", ("dask", None): "dask"}
-
-    def burn(copies: int) -> None:
-        children = [subprocess.Popen([sys.executable, "-c", CPU_BURN]) for _ in range(copies)]
-        for child in children:
-            child.wait()
-
-    def timed(step: Callable[..., object], *args: Any, **kwargs: Any) -> float:
-        start = time.perf_counter()
-        step(*args, **kwargs)
-        return time.perf_counter() - start
-
-    pairs: dict[Any, list[tuple[float, float]]] = {variant: [] for variant in ("machine", *variants)}
-    with tempfile.TemporaryDirectory() as work:
-        for repeat in range(repeats):
-            one, two = timed(burn, 1), timed(burn, 2)
-            pairs["machine"].append((2 * one, two))  # two copies' work: throughput of two cores against one
-            for executor, threads in variants:
-                environment = {**os.environ, **({"OPTIM_THREADS": threads} if threads else {})}
-                pair = []
-                for workers in (1, 2):
-                    command = [sys.executable, "-m", "optim", "sweep", sweep, "--quiet", "--executor", executor,
-                               "--out", str(Path(work) / f"{executor}{threads}-{workers}-{repeat}"),
-                               "--workers", str(workers)]
-                    pair.append(timed(subprocess.run, command, env=environment, check=True,
-                                      stdout=subprocess.DEVNULL, timeout=600))
-                pairs[(executor, threads)].append((pair[0], pair[1]))
-    lines = []
-    for variant, timings in pairs.items():
-        ratios = sorted(one / two for one, two in timings)  # > 1: two took less time than one
-        summary = (f"{speed_text(1.0, statistics.median(ratios), 6)} (time of one over two "
-                   f"{ratios[0]:.2f}-{ratios[-1]:.2f}")
-        if variant == "machine":
-            lines.append(f"machine         2 CPU-bound processes vs 1 {summary}; the ceiling of the rows below)")
-        else:
-            one, two = statistics.median(t[0] for t in timings), statistics.median(t[1] for t in timings)
-            lines.append(f"sweep qtt_seeds {labels[variant]:<15} 2 workers vs 1 {summary}; "
-                         f"median {one:.1f} s → {two:.1f} s)")
-    if len(variants) < 3:
-        lines.append("sweep qtt_seeds dask            not measured: dask.distributed is not installed "
-                     "(pip install -e '.[dask]')")
-    return lines
 
 
 # -------------------------------------------------------------------------------------------------
@@ -489,7 +361,7 @@ def run_benchmarks(selected: str | None = None, full: bool = True, echo: Callabl
             echo(line)
         lines.extend(new)
 
-    emit([f"machine: {json.dumps(_machine())}"])
+    emit([f"machine: {json.dumps(_machine())}", load_line("before")])
     for name, problem in benchmark_problems(selected).items():
         emit(bench_problem(name, problem))
     if selected in (None, "qtt"):
@@ -497,12 +369,23 @@ def run_benchmarks(selected: str | None = None, full: bool = True, echo: Callabl
         emit(bench_robust())
         emit(bench_peer())
     if full and selected in (None, "qtt"):
-        emit(bench_run())
-        emit(bench_run_against_peer())
+        from optim.bench_processes import bench_busy_core, bench_default_run, bench_sweeps
+
+        emit(bench_default_run())
+        emit(bench_busy_core())
         emit(bench_solvers())
         emit(bench_scaling())
         emit(bench_sweeps())
+    emit([load_line("after")])
     return lines
+
+
+def load_line(when: str) -> str:
+    """The machine's load average; a warning when another process holds a core (:func:`optim.timing.busy_warning`)."""
+    load = load_average()
+    text = f"load average {when}: " + ("not known here" if load is None else f"{load:.2f} on {cores()} cores")
+    warning = busy_warning(load)
+    return text if warning is None else f"{text}\n{warning}"
 
 
 def _machine() -> Mapping[str, object]:

@@ -348,12 +348,16 @@ def build_parser() -> argparse.ArgumentParser:
                     help="where report.html and its PNGs go (default RUN/report; its files are replaced)")
 
     be = sub.add_parser("bench", help="evaluation speed against its baselines, as ratios (BENCHMARKS.md)",
-                        description="Measure, in this process, the batch evaluation of each problem against a "
-                                    "per-design, per-pose Python loop and against the compiled model alone; with "
-                                    "no PROBLEM (or qtt) also the split of a default run, the scaling with "
-                                    "population and workspace samples, peak memory, and the packaged sweep "
-                                    "with 1 and 2 workers as fresh commands beside the machine's own scaling "
-                                    "from one core to two (about 3 minutes on two cores).")
+                        description="Measure the batch evaluation of each problem against a per-design, per-pose "
+                                    "Python loop and against the compiled model alone, every ratio the median of "
+                                    "alternating pairs with its range, and the load average before and after (a "
+                                    "warning when another process holds a core). With no PROBLEM (or qtt) also: "
+                                    "the robust evaluation; the default run as whole processes against NSGA-II on "
+                                    "the numpy peer (wall and CPU time, the first generation, run.json's split, "
+                                    "threads against one, and with the other core busy); the solvers; time per "
+                                    "design-pose and peak memory as poses and population grow; the packaged "
+                                    "sweep with 1 and 2 workers beside the machine's own 2-process scaling "
+                                    "(about 6 minutes on two cores).")
     be.add_argument("problem", nargs="?", metavar="PROBLEM", help="one registered problem (default: all)")
     be.add_argument("--quick", action="store_true", help="only the per-problem comparisons")
 

@@ -33,7 +33,7 @@ LAYERS: dict[str, tuple[str, ...]] = {
              "optim.cli", "optim.cli_parser", "optim.config_schema", "optim.describe", "optim.scaffold"),
     "reports": ("optim.mechanism_figure", "optim.report", "optim.report_findings", "optim.report_robust",
                 "optim.run_figures"),
-    "studies": ("optim.bench", "optim.compare", "optim.peer", "optim.pick", "optim.robust_compare",
+    "studies": ("optim.bench", "optim.bench_processes", "optim.compare", "optim.peer", "optim.pick", "optim.robust_compare",
                 "optim.sensitivity", "optim.sweep",
                 "optim.sweep_case", "optim.tolerance", "optim.workers"),
     "assembly": ("optim.assembly", "optim.registry", "optim.runner"),

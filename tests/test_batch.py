@@ -93,3 +93,26 @@ def test_a_keyed_point_function_is_cached_and_loaded_bit_for_bit(tmp_path, monke
 
     assert Other().point_function.name_out() == QTTDimensionalProblem().point_function.name_out()
     assert calls == [1]
+
+
+def test_threads_are_chosen_by_measurement_and_never_change_the_numbers(monkeypatch):
+    """The column loop alternates all threads and one for a few calls, keeps the faster, measures again later;
+    every choice gives the same bits. With OPTIM_THREADS set, nothing is chosen."""
+    from optim.batch import ThreadChoice
+    from optim.problems.qtt import QTTDimensionalProblem
+
+    choice = ThreadChoice(2)
+    counts = []
+    for _ in range(2 * ThreadChoice.TRIALS):
+        counts.append(choice.next_count())
+        choice.record(counts[-1], 1.0 if counts[-1] == 2 else 0.5)  # one thread faster: a busy second core
+    assert counts == [2, 1] * ThreadChoice.TRIALS and choice.chosen == 1
+    assert {choice.next_count() for _ in range(ThreadChoice.KEEP)} == {1}
+    assert choice.next_count() == 2  # measured again
+
+    problem = QTTDimensionalProblem()
+    X = random_designs(problem, 60)
+    results = [problem.evaluate(X).F for _ in range(2 * ThreadChoice.TRIALS + 2)]  # trials with 2 and 1 threads
+    assert all(np.array_equal(results[0], other) for other in results[1:])
+    monkeypatch.setenv("OPTIM_THREADS", "2")
+    assert QTTDimensionalProblem().batch_function._threads is None

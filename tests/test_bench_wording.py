@@ -56,3 +56,27 @@ def test_the_bench_warns_when_another_process_holds_a_core(load, cores, busy):
     assert (warning is not None) == busy
     if busy:
         assert warning.startswith(f"warning: the machine is busy (load average {load:.2f} on {cores} cores")
+
+
+def test_a_timed_process_reports_its_wall_and_cpu_time_and_when_a_line_came():
+    import sys
+
+    from optim.bench_processes import timed_process
+
+    code = "import time\nprint('start', flush=True)\ntime.sleep(0.3)\ns = sum(range(3_000_000))\nprint('gen    1/2')"
+    timing = timed_process([sys.executable, "-c", code], line="gen    1/")
+    assert 0.3 < timing.first_line <= timing.wall
+    assert 0.0 < timing.cpu < timing.wall  # the sleep costs wall time, not CPU time
+    assert "start" in timing.output
+    with pytest.raises(RuntimeError, match="exited with 3"):
+        timed_process([sys.executable, "-c", "raise SystemExit(3)"])
+
+
+def test_the_bench_says_the_load_before_and_after_and_warns_when_busy(monkeypatch):
+    monkeypatch.setattr(bench, "load_average", lambda: 1.8)
+    monkeypatch.setattr(bench, "cores", lambda: 2)
+    monkeypatch.setattr("optim.timing.cores", lambda: 2)
+    line = bench.load_line("before")
+    assert line.startswith("load average before: 1.80 on 2 cores\nwarning: the machine is busy")
+    monkeypatch.setattr(bench, "load_average", lambda: 0.2)
+    assert bench.load_line("after") == "load average after: 0.20 on 2 cores"
