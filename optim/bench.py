@@ -376,15 +376,18 @@ def run_benchmarks(selected: str | None = None, full: bool = True, echo: Callabl
         emit(bench_solvers())
         emit(bench_scaling())
         emit(bench_sweeps())
-    emit([load_line("after")])
+    emit([load_line("after", own=full and selected in (None, "qtt"))])
     return lines
 
 
-def load_line(when: str) -> str:
-    """The machine's load average; a warning when another process holds a core (:func:`optim.timing.busy_warning`)."""
+def load_line(when: str, own: bool = False) -> str:
+    """The machine's load average; a warning when another process holds a core (:func:`optim.timing.busy_warning`).
+    ``own``: the last minute held the bench's own two-process rows (the sweeps), which count in the average."""
     load = load_average()
     text = f"load average {when}: " + ("not known here" if load is None else f"{load:.2f} on {cores()} cores")
-    warning = busy_warning(load)
+    if own:
+        text += " (its last minute includes this bench's own two-process sweep rows)"
+    warning = None if own else busy_warning(load)
     return text if warning is None else f"{text}\n{warning}"
 
 
