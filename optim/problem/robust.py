@@ -255,9 +255,32 @@ class RobustModel:
         # what is differentiated: each term, or for a numeric-only objective the outputs it is a function of
         differentiated = [column if gradient is None else ca.vertcat(*(ca.vec(v) for v in needed))
                           for column, gradient, (_, _, needed) in zip(columns, gradients, found, strict=True)]
-        # the terms with several entries by forward sweeps, together (the sweeps share the model's graph); each
-        # scalar term by one reverse sweep, which costs less than a forward sweep per input
-        modes = ["forward" if value.numel() > 1 else "reverse" for value in differentiated]
+        spreads = self._spread_expressions(z, scales, differentiated, gradients)
+        names = [f"{t.kind}_{t.name}_{t.index}" for t in terms]
+        model_names = list(self.model.function.name_out())
+        options = {"cse": True} if symbol is ca.SX else {}  # merges what the terms and the spreads both compute
+        spread = ca.Function("robust_spreads", [z, point, scales], [*spreads, *outputs], ["z", "point", "scales"],
+                             [*names, *(f"model_{name}" for name in model_names)], options)
+        # the NLP's: the spreads alone (its graph has the model's outputs already); IPOPT differentiates them twice
+        # more, and the reverse sweeps pay there too (qtt_robust.yaml's NLP with κ_F: 55 s against 83 s with forward
+        # sweeps only, and 127 s before the spreads were built as SX with CSE; the same front)
+        spread_only = ca.Function("robust_spread_terms", [z, point, scales], spreads, ["z", "point", "scales"], names,
+                                  options)
+        nominal = ca.Function("robust_terms", [z, point], columns, ["z", "point"], names)
+        if symbol is ca.MX:  # pragma: no cover - a model with MX-only operations stays MX
+            try:
+                spread, spread_only, nominal = spread.expand(), spread_only.expand(), nominal.expand()
+            except RuntimeError:
+                pass
+        return spread, nominal, terms, spread_only
+
+    def _spread_expressions(self, z, scales, differentiated, gradients) -> list:
+        """Each term's spread from its weighted derivatives: the terms with several entries (and the numeric-only
+        objectives' outputs) by forward sweeps, together, so that the sweeps share the model's graph; each scalar term
+        by one reverse sweep, which costs less than a forward sweep per input."""
+        import casadi as ca
+
+        modes = ["reverse" if value.numel() == 1 else "forward" for value in differentiated]
         weighted = {}
         for mode in ("forward", "reverse"):
             group = [value for value, m in zip(differentiated, modes, strict=True) if m == mode]
@@ -269,21 +292,7 @@ class RobustModel:
             rows = next(weighted[mode])
             spreads.append(combined_spread(rows if gradient is None else ca.mtimes(gradient.T, rows),
                                            self.spec.measure))
-        names = [f"{t.kind}_{t.name}_{t.index}" for t in terms]
-        model_names = list(self.model.function.name_out())
-        options = {"cse": True} if symbol is ca.SX else {}  # merges what the terms and the spreads both compute
-        spread = ca.Function("robust_spreads", [z, point, scales], [*spreads, *outputs], ["z", "point", "scales"],
-                             [*names, *(f"model_{name}" for name in model_names)], options)
-        # the NLP's: the spreads alone (its graph has the model's outputs already)
-        spread_only = ca.Function("robust_spread_terms", [z, point, scales], spreads, ["z", "point", "scales"], names,
-                                  options)
-        nominal = ca.Function("robust_terms", [z, point], columns, ["z", "point"], names)
-        if symbol is ca.MX:  # pragma: no cover - a model with MX-only operations stays MX
-            try:
-                spread, spread_only, nominal = spread.expand(), spread_only.expand(), nominal.expand()
-            except RuntimeError:
-                pass
-        return spread, nominal, terms, spread_only
+        return spreads
 
     @property
     def terms(self) -> list[_Term]:
