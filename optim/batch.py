@@ -251,7 +251,7 @@ class BatchFunction:
             pool = _thread_pool(threads - 1)
             futures = [pool.submit(work) for _ in range(threads - 1)]
             flags = [work(), *(future.result() for future in futures)]
-        if trial is not None:
+        if trial is not None and threads == trial:  # a call too small for the trial's threads is no sample
             self._threads.record(trial, (time.perf_counter() - started) / k)
         if any(flags):
             raise RuntimeError(f"{self.function.name()}: the compiled model failed (flag {max(flags)})")

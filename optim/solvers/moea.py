@@ -4,7 +4,8 @@
 - NSGA-III: Deb & Jain (2014), IEEE TEC 18(4):577–601.
 - AGE-MOEA: Panichella (2019), GECCO '19: 595–603 (pymoo compiles it with numba).
 - SMS-EMOA: Beume, Naujoks & Emmerich (2007), EJOR 181(3):1653–1669.
-- MOEA/D: Zhang & Li (2007), IEEE TEC 11(6):712–731; pymoo's batch variant, with constraints (below).
+- MOEA/D: Zhang & Li (2007), IEEE TEC 11(6):712–731; pymoo's batch variant, with constraints
+  (:mod:`optim.solvers.moead`, imported only when it runs).
 
 Sign conventions are converted in :class:`optim.pymoo_problem.PymooAdapter` and nowhere else:
 pymoo minimises ``F`` and treats ``G ≤ 0`` as feasible; a maximised objective is negated on the way
@@ -14,8 +15,9 @@ generation (hypervolume against one reference point fixed at the end:
 :mod:`optim.solvers.generation_hypervolume`), checkpoints its whole state every
 ``checkpoint_every`` generations (:mod:`optim.solvers.population_checkpoint`; a resumed run ends
 with the same front, byte for byte), stops cleanly on Ctrl-C and returns the feasible
-non-dominated designs of its last population, re-evaluated. NSGA-II's survival is pymoo's on
-arrays (:mod:`optim.solvers.survival`).
+non-dominated designs of its last population, re-evaluated. NSGA-II's survival, evaluation bookkeeping and
+tournament are pymoo's on arrays (:mod:`optim.solvers.survival`, :mod:`optim.solvers.arrays`), the same
+populations to the bit.
 """
 
 from __future__ import annotations
