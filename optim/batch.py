@@ -290,19 +290,18 @@ class ThreadChoice:
         self.most = most
         self.chosen = most
         self._times: dict[int, list[float]] = {most: [], 1: []}
-        self._calls = 0
+        self._cycle = -1  # the last call's position in its measure-then-keep cycle
 
     def next_count(self) -> int:
         """The thread count of the next call: a trial while measuring, else the choice."""
-        self._calls += 1
-        cycle = (self._calls - 1) % (2 * self.TRIALS + self.KEEP)
-        if cycle < 2 * self.TRIALS:
-            return self.most if cycle % 2 == 0 else 1
+        self._cycle = (self._cycle + 1) % (2 * self.TRIALS + self.KEEP)
+        if self._cycle < 2 * self.TRIALS:
+            return self.most if self._cycle % 2 == 0 else 1
         return self.chosen
 
     def record(self, threads: int, seconds_per_column: float) -> None:
         """A trial call's time; after the last trial of a measurement, the faster count is chosen."""
-        cycle = (self._calls - 1) % (2 * self.TRIALS + self.KEEP)
+        cycle = self._cycle
         if cycle >= 2 * self.TRIALS:
             return
         self._times[threads].append(seconds_per_column)

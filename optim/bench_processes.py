@@ -87,7 +87,8 @@ def _default_run(work: Path, label: str, threads: str | None) -> tuple[ProcessTi
     return timed_process(command, env, FIRST_GENERATION), out
 
 
-def _front_hypervolume(F) -> float:
+def _front_hypervolumes(fronts: dict[str, object]) -> dict[str, float]:
+    """Each front's hypervolume (both objectives minimised) under qtt.yaml's bounds."""
     import numpy as np
 
     from optim.assembly import build_problem
@@ -95,8 +96,8 @@ def _front_hypervolume(F) -> float:
     from optim.examples import example_path
     from optim.indicators import bounded_hypervolume
 
-    ideal, nadir = build_problem(load_config(example_path("qtt.yaml"))).hypervolume_bounds  # qtt.yaml's bounds
-    return bounded_hypervolume(np.asarray(F, dtype=float), ideal, nadir)
+    ideal, nadir = build_problem(load_config(example_path("qtt.yaml"))).hypervolume_bounds
+    return {name: bounded_hypervolume(np.asarray(F, dtype=float), ideal, nadir) for name, F in fronts.items()}
 
 
 def bench_default_run(rounds: int = PROCESS_ROUNDS) -> list[str]:
@@ -108,7 +109,7 @@ def bench_default_run(rounds: int = PROCESS_ROUNDS) -> list[str]:
 
     times: dict[str, list[float]] = {key: [] for key in (
         "wall", "cpu", "wall 1", "cpu 1", "peer wall", "peer cpu", "first", "evaluation", "solver")}
-    volumes: dict[str, float] = {}
+    fronts: dict[str, object] = {}
     with tempfile.TemporaryDirectory() as work:
         for k in range(rounds):
             run, out = _default_run(Path(work), f"auto-{k}", None)
@@ -119,9 +120,10 @@ def bench_default_run(rounds: int = PROCESS_ROUNDS) -> list[str]:
                                ("peer wall", peer.wall), ("peer cpu", peer.cpu), ("first", run.first_line),
                                ("evaluation", split["evaluation"]), ("solver", split["solver"])):
                 times[key].append(float("nan") if value is None else value)
-            pareto = pd.read_csv(out / "pareto.csv")
-            volumes["project"] = _front_hypervolume(pareto[["max_leg_force_kN", "max_condition_number"]])
-            volumes["peer"] = _front_hypervolume(json.loads(peer.output.strip().splitlines()[-1]))
+        # every round runs the same seed: the last round's fronts stand for all
+        fronts["project"] = pd.read_csv(out / "pareto.csv")[["max_leg_force_kN", "max_condition_number"]]
+        fronts["peer"] = json.loads(peer.output.strip().splitlines()[-1])
+    volumes = _front_hypervolumes(fronts)
     wall, cpu = PairedRatio.of(times, "wall", "peer wall"), PairedRatio.of(times, "cpu", "peer cpu")
     median = {key: statistics.median(values) for key, values in times.items()}
     first = sorted(times["first"])

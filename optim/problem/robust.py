@@ -43,7 +43,7 @@ import copy
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -123,6 +123,15 @@ class _Term:
     name: str  #: the objective's or constraint's name (for "output", the objective's)
     index: int  #: its position in the name's term list (0 for an output)
     shape: tuple[int, int]  #: its CasADi shape at one operating point
+
+
+class _SpreadFunctions(NamedTuple):
+    """:attr:`RobustModel._functions`: what the numeric and the symbolic paths call."""
+
+    spread: Any  #: (z, point, scales) → every term's spread, then the point function's outputs (casadi.Function)
+    nominal: Any  #: (z, point) → every term's nominal value at one point
+    terms: list  #: the _Term of each entry, in order
+    spread_only: Any  #: (z, point, scales) → the spreads alone, for the NLP's graph
 
 
 def _weighted(column, z, positions: Sequence[int], scales, reverse: bool = False):
@@ -220,7 +229,7 @@ class RobustModel:
 
     @cached_property
     def _functions(self):
-        """(the spread function, the nominal terms at one point, the term list, the spreads alone for the NLP).
+        """The spread function, the nominal terms at one point, the term list and the spreads alone for the NLP.
 
         The spread function of ``(z, point, scales)`` returns every term's spread at that pair and, after them, the
         point function's own outputs there: a robust evaluation is one compiled call, and the nominal outputs are the
@@ -261,9 +270,8 @@ class RobustModel:
         options = {"cse": True} if symbol is ca.SX else {}  # merges what the terms and the spreads both compute
         spread = ca.Function("robust_spreads", [z, point, scales], [*spreads, *outputs], ["z", "point", "scales"],
                              [*names, *(f"model_{name}" for name in model_names)], options)
-        # the NLP's: the spreads alone (its graph has the model's outputs already); IPOPT differentiates them twice
-        # more, and the reverse sweeps pay there too (qtt_robust.yaml's NLP with κ_F: 55 s against 83 s with forward
-        # sweeps only, and 127 s before the spreads were built as SX with CSE; the same front)
+        # the NLP's: the spreads alone (its graph has the model's outputs); the reverse sweeps pay there too (the
+        # qtt_robust NLP with κ_F: 55 s, 83 s with forward sweeps only, 127 s before the SX with CSE; one front)
         spread_only = ca.Function("robust_spread_terms", [z, point, scales], spreads, ["z", "point", "scales"], names,
                                   options)
         nominal = ca.Function("robust_terms", [z, point], columns, ["z", "point"], names)
@@ -272,7 +280,7 @@ class RobustModel:
                 spread, spread_only, nominal = spread.expand(), spread_only.expand(), nominal.expand()
             except RuntimeError:
                 pass
-        return spread, nominal, terms, spread_only
+        return _SpreadFunctions(spread, nominal, terms, spread_only)
 
     def _spread_expressions(self, z, scales, differentiated, gradients) -> list:
         """Each term's spread from its weighted derivatives: the terms with several entries (and the numeric-only
@@ -296,14 +304,14 @@ class RobustModel:
 
     @property
     def terms(self) -> list[_Term]:
-        return self._functions[2]
+        return self._functions.terms
 
     @cached_property
     def batch(self):
         """The spread function compiled and mapped over (z, point) pairs (:class:`optim.batch.BatchFunction`)."""
         from optim.batch import BatchFunction
 
-        return BatchFunction(self._functions[0])
+        return BatchFunction(self._functions.spread)
 
     def z_of(self, X) -> NDArray[np.float64]:
         """``z`` rows (n, len(names)) of designs by variable name at the nominal parameters."""
@@ -404,7 +412,7 @@ class RobustModel:
         raw = problem.evaluate_points(X)
         objective_terms, constraint_terms = problem.numeric_terms(raw, X, 1)
         m = len(self.points)
-        mapped = self._functions[1].map(m)
+        mapped = self._functions.nominal.map(m)
         z = self.z_of(X)[0]
         values = mapped(ca.DM(np.repeat(z[:, None], m, axis=1)), ca.DM(self.points.T))
         values = list(values) if isinstance(values, (list, tuple)) else [values]
@@ -439,7 +447,7 @@ class RobustModel:
         points = self.problem.symbolic_points()
         m = len(points)
         z = ca.vertcat(x, ca.DM(self.parameter_nominals)) if len(self.parameter_nominals) else x
-        spreads = self._functions[3].map(m)(ca.repmat(z, 1, m), ca.DM(np.asarray(points, dtype=float).T),
+        spreads = self._functions.spread_only.map(m)(ca.repmat(z, 1, m), ca.DM(np.asarray(points, dtype=float).T),
                                             ca.repmat(ca.DM(self.spec.scales()), 1, m))
         spreads = list(spreads) if isinstance(spreads, (list, tuple)) else [spreads]
         shifted = {"objective": {k: list(v) for k, v in objective_terms.items()},
