@@ -123,20 +123,23 @@ class TiltOptimiser:
         start = np.zeros(2)
         lbx, ubx = [-self.bound, -self.bound, -np.inf], [self.bound, self.bound, np.inf]
         for k, position in enumerate(positions):
-            par = TILT_PARAMETERS.pack({"layout": x_si, "position": position, "p": p})
-            candidates = [start, np.zeros(2)]
-            s0 = self.least_tension(start, par)
-            with interrupts.native_call():  # a Ctrl-C inside IPOPT is a stop, however CasADi returns it
+            # every step calls into CasADi (the tensions' Function and their DM as well as the IPOPT solve): a
+            # Ctrl-C inside any of them is a stop, however CasADi returns it (Python 3.13: a SystemError whose
+            # cause is the KeyboardInterrupt, also from DM.__array__)
+            with interrupts.native_call():
+                par = TILT_PARAMETERS.pack({"layout": x_si, "position": position, "p": p})
+                candidates = [start, np.zeros(2)]
+                s0 = self.least_tension(start, par)
                 sol = self.solver(x0=np.r_[start, s0 if np.isfinite(s0) else 0.0], p=par, lbx=lbx, ubx=ubx,
                                   lbg=self.lbg, ubg=self.ubg)
-            status = str(self.solver.stats().get("return_status", "unknown"))
-            statuses.append(status)
-            solution = np.array(sol["x"]).ravel()[:2]
-            if np.all(np.isfinite(solution)) and solution @ solution <= self.bound ** 2 * (1 + 1e-9):
-                candidates.insert(0, solution)
-            # keep the best admissible candidate: IPOPT's answer, the warm start or the level cabin
-            values = [self.least_tension(c, par) for c in candidates]
-            best = candidates[int(np.argmax(values))]
+                status = str(self.solver.stats().get("return_status", "unknown"))
+                statuses.append(status)
+                solution = np.array(sol["x"]).ravel()[:2]
+                if np.all(np.isfinite(solution)) and solution @ solution <= self.bound ** 2 * (1 + 1e-9):
+                    candidates.insert(0, solution)
+                # keep the best admissible candidate: IPOPT's answer, the warm start or the level cabin
+                values = [self.least_tension(c, par) for c in candidates]
+                best = candidates[int(np.argmax(values))]
             axes[k] = best
             start = best
         return axes, statuses
