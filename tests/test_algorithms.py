@@ -366,3 +366,100 @@ def test_the_array_tournament_and_evaluator_are_pymoos_to_the_bit(name):
     for key in ("X", "F", "CV"):
         assert np.array_equal(pymoo_pop.get(key), array_pop.get(key)), key
     assert np.array_equal(pymoo_pop.get("crowding"), array_pop.get("crowding"))
+
+
+class _GridRounding:
+    """A repair onto a coarse grid (``steps`` intervals per variable), so that mating makes many duplicates."""
+
+    def __new__(cls, steps: int):
+        from pymoo.core.repair import Repair
+
+        class GridRounding(Repair):
+            def _do(self, problem, X, **kwargs):
+                return np.round(X * steps) / steps
+
+        return GridRounding()
+
+
+@pytest.mark.parametrize("name, n_offsprings, eliminate, steps, pop_size", [
+    ("tnk", None, True, None, 40),   # constrained: infeasible designs, violation ties in the tournament
+    ("zdt1", None, True, None, 40),  # unconstrained: crowding ties at the extremes
+    ("bnh", 7, True, None, 40),      # an odd offspring count: the last mating's second child dropped
+    ("tnk", None, False, None, 40),  # no duplicate elimination
+    ("zdt1", None, True, 4, 30),     # a coarse grid: duplicates, several matings per generation
+    ("zdt1", None, True, 1, 8),      # 8 designs in all: no new offspring after 100 matings, the run stops
+])
+def test_array_nsga2_is_pymoos_nsga2_to_the_bit(name, n_offsprings, eliminate, steps, pop_size):
+    """ArrayNSGA2 (the population as arrays) against pymoo's own NSGA2 with pymoo's own operators — its
+    binary_tournament, RankAndCrowding, Evaluator and duplicate elimination: the same final population (designs,
+    objectives, violations, crowding), the same optimum, the same evaluation count and the same generator state,
+    bit for bit, through duplicates, repair, odd offspring counts and a mating that finds nothing new."""
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.duplicate import DefaultDuplicateElimination
+    from pymoo.operators.selection.tournament import TournamentSelection
+    from pymoo.optimize import minimize
+    from pymoo.problems import get_problem
+
+    from optim.solvers.arrays import ArrayEvaluator, binary_tournament, design_rows
+    from optim.solvers.nsga2_arrays import ArrayNSGA2
+    from optim.solvers.survival import RankAndCrowdingOnArrays
+
+    problem = get_problem(name, n_var=3) if name == "zdt1" else get_problem(name)
+    common = {"pop_size": pop_size, **({"n_offsprings": n_offsprings} if n_offsprings else {}),
+              **({"repair": _GridRounding(steps)} if steps else {})}
+    theirs = NSGA2(eliminate_duplicates=eliminate, **common)
+    ours = ArrayNSGA2(selection=TournamentSelection(func_comp=binary_tournament), survival=RankAndCrowdingOnArrays(),
+                      evaluator=ArrayEvaluator(),
+                      eliminate_duplicates=DefaultDuplicateElimination(func=design_rows) if eliminate else False,
+                      **common)
+    runs = [minimize(problem, algorithm, ("n_gen", 60), seed=3).algorithm for algorithm in (theirs, ours)]
+    for key in ("X", "F", "CV"):
+        assert np.array_equal(runs[0].pop.get(key), runs[1].pop.get(key)), key
+    crowding = [np.array(run.pop.get("crowding"), dtype=float) for run in runs]
+    assert np.array_equal(*crowding, equal_nan=True)
+    assert np.array_equal(runs[0].opt.get("X"), runs[1].opt.get("X"))
+    assert runs[0].evaluator.n_eval == runs[1].evaluator.n_eval
+    assert runs[0].n_gen == runs[1].n_gen
+    assert runs[0].random_state.bit_generator.state == runs[1].random_state.bit_generator.state
+    if pop_size == 8:  # the case meant to exhaust the grid did: pymoo stopped before its 60 generations
+        assert runs[1].n_gen < 60
+
+
+def test_array_nsga2_refuses_operators_it_does_not_reproduce():
+    """ArrayNSGA2 reproduces pymoo's NSGA-II with the operators build_algorithm gives it; pymoo's own tournament
+    (another function) is refused when the run is set up, not run differently."""
+    from pymoo.problems import get_problem
+
+    from optim.solvers.nsga2_arrays import ArrayNSGA2
+
+    with pytest.raises(ValueError, match="ArrayNSGA2 runs the operators"):
+        ArrayNSGA2(pop_size=10).setup(get_problem("zdt1"), termination=("n_gen", 2), seed=1)
+
+
+def test_array_nsga2_pickled_mid_run_continues_as_the_uninterrupted_run():
+    """A checkpoint pickles ArrayNSGA2's arrays, not pymoo's individuals: the copy, unpickled after 20 generations
+    and run on, ends with the uninterrupted run's population."""
+    import pickle
+
+    from pymoo.problems import get_problem
+
+    from optim.solver_settings import NSGA2Settings
+    from optim.solvers.moea import build_algorithm
+
+    problem = get_problem("tnk")
+    settings = NSGA2Settings(name="nsga2", pop_size=30)
+    runs = []
+    for pickled in (False, True):
+        algorithm = build_algorithm(settings, 2)
+        algorithm.setup(problem, termination=("n_gen", 40), seed=5)
+        for _ in range(20):
+            algorithm.next()
+        if pickled:
+            state = pickle.dumps(algorithm)
+            assert b"pymoo.core.individual" not in state
+            algorithm = pickle.loads(state)
+        while algorithm.has_next():
+            algorithm.next()
+        runs.append(algorithm.pop)
+    for key in ("X", "F", "CV"):
+        assert np.array_equal(runs[0].get(key), runs[1].get(key)), key

@@ -19,9 +19,33 @@ array code that computes the very same values in the same order:
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from pymoo.core.evaluator import Evaluator
 from pymoo.core.individual import default_config
+from pymoo.core.population import Population
+
+
+def population_rows(pop, name: str) -> np.ndarray:
+    """``pop.get(name)`` for ``X``, ``F`` or ``G``, read from each individual's attribute directly.
+
+    pymoo's ``Population.get`` goes through ``Individual.get``, two attribute lookups and a list per
+    individual; duplicate elimination asks for the designs of the offspring and the population
+    several times a generation. The values are the same arrays.
+    """
+    return np.array([getattr(individual, name) for individual in pop])
+
+
+def design_rows(pop) -> np.ndarray:
+    """The designs of a population as rows: pymoo's duplicate elimination's ``func`` (its default is pop.get("X")).
+
+    Designs given as rows already (a float array, as :class:`~optim.solvers.nsga2_arrays.ArrayNSGA2` hands pymoo's
+    duplicate elimination) are those rows; a ``Population`` (an array of objects) is read individual by individual.
+    """
+    if isinstance(pop, np.ndarray) and pop.dtype != object:
+        return pop
+    return population_rows(pop, "X")
 
 
 def _violations(values: np.ndarray | None, eps: float) -> np.ndarray | None:
@@ -39,6 +63,30 @@ def pymoo_default_violation_rule() -> bool:
             and eq["scale"] is None and eq["pow"] is None and eq["func"] is np.sum)
 
 
+def evaluated_arrays(problem, X: np.ndarray, evaluate_values_of, **kwargs) -> tuple[dict[str, np.ndarray], np.ndarray,
+                                                                                     frozenset[str]]:
+    """The problem's values of the designs ``X`` (pymoo's ``problem.evaluate``, as its ``Evaluator`` calls it), their
+    constraint violations by pymoo's default rule (:func:`pymoo_default_violation_rule`), and the keys evaluated.
+
+    Returns
+    -------
+    values : dict of str to numpy.ndarray
+        ``F``, ``G``, ``H``… as the problem returned them (the keys it returned None for left out).
+    violation : numpy.ndarray, shape (n,)
+        pymoo's ``calc_cv``: the positive parts of ``G`` plus those of ``|H| − 1e-4``, summed row by row.
+    evaluated : frozenset of str
+        What pymoo records in ``Individual.evaluated``: every key the problem answered, None or not.
+    """
+    out = problem.evaluate(X, return_values_of=evaluate_values_of, return_as_dictionary=True, **kwargs)
+    config = default_config()
+    values = {key: np.asarray(value) for key, value in out.items() if value is not None}
+    G, H = values.get("G"), values.get("H")
+    ieq = _violations(G, config["cv_ieq"]["eps"])
+    eq = _violations(None if H is None else np.abs(H), config["cv_eq"]["eps"])
+    violation = (np.zeros(len(X)) if ieq is None else ieq) + (0.0 if eq is None else eq)
+    return values, violation, frozenset(out)
+
+
 class ArrayEvaluator(Evaluator):
     """pymoo's ``Evaluator`` with the results set on the individuals from arrays, their violations computed once.
 
@@ -51,21 +99,94 @@ class ArrayEvaluator(Evaluator):
         if not pymoo_default_violation_rule():  # pragma: no cover - a pymoo with another default
             return super()._eval(problem, pop, evaluate_values_of, **kwargs)
         X = np.array([individual.X for individual in pop])
-        out = problem.evaluate(X, return_values_of=evaluate_values_of, return_as_dictionary=True, **kwargs)
-        config = default_config()
-        arrays = {key: np.asarray(value) for key, value in out.items() if value is not None}
-        G, H = arrays.get("G"), arrays.get("H")
-        ieq = _violations(G, config["cv_ieq"]["eps"])
-        eq = _violations(None if H is None else np.abs(H), config["cv_eq"]["eps"])
-        n = len(pop)
-        violation = (np.zeros(n) if ieq is None else ieq) + (0.0 if eq is None else eq)
-        keys = set(out)
+        values, violation, keys = evaluated_arrays(problem, X, evaluate_values_of, **kwargs)
         for i, individual in enumerate(pop):
-            for key, value in arrays.items():
+            for key, value in values.items():
                 # a row of the problem's array is a view: copied, as pymoo's Population.set does (its issue #455)
                 individual.set(key, value[i].copy() if value.ndim > 1 else value[i])
             individual.CV = violation[i:i + 1].copy()  # pymoo's cached CV: array([calc_cv(G, H)])
             individual.evaluated.update(keys)
+
+
+@dataclass
+class PopulationArrays:
+    """A population as arrays, a row per design: what :class:`~optim.solvers.nsga2_arrays.ArrayNSGA2` keeps in
+    place of pymoo's ``Population`` of ``Individual`` objects.
+
+    ``rank`` and ``crowding`` are those the last survival gave a design (NaN in ``rank`` where none has: a new
+    offspring, a design never ranked because it was infeasible), as pymoo's individuals keep theirs.
+    """
+
+    X: np.ndarray
+    values: dict[str, np.ndarray]
+    CV: np.ndarray
+    rank: np.ndarray
+    crowding: np.ndarray
+    evaluated: frozenset[str] = frozenset()
+
+    def __len__(self) -> int:
+        return len(self.X)
+
+    @property
+    def F(self) -> np.ndarray:
+        return self.values["F"]
+
+    @classmethod
+    def evaluated_designs(cls, X: np.ndarray, values: dict[str, np.ndarray], violation: np.ndarray,
+                          evaluated: frozenset[str]) -> PopulationArrays:
+        """New designs just evaluated: not ranked yet."""
+        unset = np.full(len(X), np.nan)
+        return cls(X, values, violation, unset, unset.copy(), evaluated)
+
+    @classmethod
+    def of(cls, pop) -> PopulationArrays:
+        """The arrays of a pymoo ``Population`` whose individuals are all evaluated."""
+        first = pop[0]
+        keys = frozenset(first.evaluated)
+        values = {key: np.array([individual.get(key) for individual in pop]) for key in sorted(keys)
+                  if first.get(key) is not None}
+        rank = np.array([np.nan if (r := individual.get("rank")) is None else r for individual in pop], dtype=float)
+        crowding = np.array([np.nan if (c := individual.get("crowding")) is None else c for individual in pop],
+                            dtype=float)
+        return cls(np.array([individual.X for individual in pop]), values,
+                   np.array([individual.CV[0] for individual in pop], dtype=float), rank, crowding, keys)
+
+    def take(self, index: np.ndarray) -> PopulationArrays:
+        """The designs ``index`` (an integer array), in its order."""
+        return PopulationArrays(self.X[index], {key: value[index] for key, value in self.values.items()},
+                                self.CV[index], self.rank[index], self.crowding[index], self.evaluated)
+
+    def merged(self, other: PopulationArrays) -> PopulationArrays:
+        """These designs followed by ``other``'s (pymoo's ``Population.merge``)."""
+        return PopulationArrays(np.concatenate([self.X, other.X]),
+                                {key: np.concatenate([value, other.values[key]]) for key, value in self.values.items()},
+                                np.concatenate([self.CV, other.CV]), np.concatenate([self.rank, other.rank]),
+                                np.concatenate([self.crowding, other.crowding]), self.evaluated | other.evaluated)
+
+    def population(self):
+        """pymoo's ``Population`` of these designs, each ``Individual`` as pymoo's NSGA-II leaves it (``X``, the
+        evaluated values, ``CV``; ``rank`` and ``crowding`` where ranked)."""
+        pop = Population.new("X", self.X.copy())
+        for i, individual in enumerate(pop):
+            for key, value in self.values.items():
+                individual.set(key, value[i].copy() if value.ndim > 1 else value[i])
+            individual.CV = self.CV[i:i + 1].copy()
+            individual.evaluated.update(self.evaluated)
+            if not np.isnan(self.rank[i]):
+                individual.set("rank", int(self.rank[i]))
+                individual.set("crowding", self.crowding[i])
+        return pop
+
+
+def _tournament_arrays(pop) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(violation, objectives, crowding with NaN where unset) of a ``Population`` or :class:`PopulationArrays`."""
+    if isinstance(pop, PopulationArrays):
+        return pop.CV, pop.F, pop.crowding
+    cv = np.array([individual.CV[0] for individual in pop], dtype=float)
+    F = np.array([individual.F for individual in pop], dtype=float)
+    crowding = np.array([np.nan if (c := individual.get("crowding")) is None else c for individual in pop],
+                        dtype=float)
+    return cv, F, crowding
 
 
 def binary_tournament(pop, P, algorithm, random_state=None, **kwargs):
@@ -73,7 +194,7 @@ def binary_tournament(pop, P, algorithm, random_state=None, **kwargs):
 
     Parameters
     ----------
-    pop : pymoo.core.population.Population
+    pop : pymoo.core.population.Population or PopulationArrays
     P : numpy.ndarray, shape (n, 2)
         The candidates of each tournament (indices into ``pop``).
     algorithm : pymoo.core.algorithm.Algorithm
@@ -89,10 +210,7 @@ def binary_tournament(pop, P, algorithm, random_state=None, **kwargs):
         raise ValueError("Only implemented for binary tournament!")
     if algorithm.tournament_type != "comp_by_dom_and_crowding":  # pragma: no cover - NSGA-II's only type
         raise ValueError(f"tournament type {algorithm.tournament_type!r} is not NSGA-II's")
-    cv = np.array([individual.CV[0] for individual in pop], dtype=float)
-    F = np.array([individual.F for individual in pop], dtype=float)
-    crowding = np.array([np.nan if (c := individual.get("crowding")) is None else c for individual in pop],
-                        dtype=float)
+    cv, F, crowding = _tournament_arrays(pop)
     a, b = P[:, 0], P[:, 1]
     winner = np.full(n_tournaments, -1, dtype=P.dtype)
     tie = np.zeros(n_tournaments, dtype=bool)

@@ -15,9 +15,10 @@ generation (hypervolume against one reference point fixed at the end:
 :mod:`optim.solvers.generation_hypervolume`), checkpoints its whole state every
 ``checkpoint_every`` generations (:mod:`optim.solvers.population_checkpoint`; a resumed run ends
 with the same front, byte for byte), stops cleanly on Ctrl-C and returns the feasible
-non-dominated designs of its last population, re-evaluated. NSGA-II's survival, evaluation bookkeeping and
-tournament are pymoo's on arrays (:mod:`optim.solvers.survival`, :mod:`optim.solvers.arrays`), the same
-populations to the bit.
+non-dominated designs of its last population, re-evaluated. NSGA-II keeps its population as arrays after the
+first generation (:mod:`optim.solvers.nsga2_arrays`: pymoo's mating, evaluation and survival without
+``Individual`` objects; :mod:`optim.solvers.survival`, :mod:`optim.solvers.arrays`), the same populations as
+pymoo's NSGA-II to the bit.
 """
 
 from __future__ import annotations
@@ -25,7 +26,6 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.algorithm import Algorithm
 from pymoo.core.duplicate import DefaultDuplicateElimination
 from pymoo.operators.crossover.sbx import SBX
@@ -48,29 +48,15 @@ from optim.solver_settings import (
     SMSEMOASettings,
     check_objectives,
 )
-from optim.solvers.arrays import ArrayEvaluator, binary_tournament
+from optim.solvers.arrays import ArrayEvaluator, binary_tournament, design_rows, population_rows
 from optim.solvers.base import Progress, ProgressCallback, Result
 from optim.solvers.generation_hypervolume import record_generation_hypervolume
+from optim.solvers.nsga2_arrays import ArrayNSGA2
 from optim.solvers.population_checkpoint import restore_state, save_state
 from optim.solvers.survival import RankAndCrowdingOnArrays
 
 #: each algorithm's name as the literature writes it (messages, the hybrid's summary)
 LABELS = {"nsga2": "NSGA-II", "nsga3": "NSGA-III", "agemoea": "AGE-MOEA", "smsemoa": "SMS-EMOA", "moead": "MOEA/D"}
-
-
-def population_rows(pop, name: str) -> np.ndarray:
-    """``pop.get(name)`` for ``X``, ``F`` or ``G``, read from each individual's attribute directly.
-
-    pymoo's ``Population.get`` goes through ``Individual.get``, two attribute lookups and a list per
-    individual; duplicate elimination asks for the designs of the offspring and the population
-    several times a generation, and this loop three times more. The values are the same arrays.
-    """
-    return np.array([getattr(individual, name) for individual in pop])
-
-
-def design_rows(pop) -> np.ndarray:
-    """The designs of a population as rows: pymoo's duplicate elimination's ``func`` (its default is pop.get("X"))."""
-    return population_rows(pop, "X")
 
 
 def _duplicate_elimination(eliminate: bool):
@@ -98,7 +84,7 @@ def build_algorithm(settings: PopulationSettings, n_obj: int, repair=None) -> Al
         kwargs = {}
         if settings.n_offsprings is not None:
             kwargs["n_offsprings"] = settings.n_offsprings
-        return NSGA2(pop_size=settings.pop_size, sampling=sampling, crossover=crossover, mutation=mutation,
+        return ArrayNSGA2(pop_size=settings.pop_size, sampling=sampling, crossover=crossover, mutation=mutation,
                      selection=TournamentSelection(func_comp=binary_tournament), survival=RankAndCrowdingOnArrays(),
                      eliminate_duplicates=_duplicate_elimination(settings.eliminate_duplicates),
                      evaluator=ArrayEvaluator(), **kwargs, **extra)
@@ -182,8 +168,14 @@ def _feasible_front(pop_X, pop_F, pop_G):
     return Xf[keep], Ff[keep], int(feasible.sum())
 
 
-def _population_arrays(problem: Problem, pop) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(X, F, G) of a population, pymoo's minimisation form; G is (size, 0) for a problem without constraints."""
+def _population_arrays(problem: Problem, algorithm: Algorithm) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(X, F, G) of the algorithm's population, pymoo's minimisation form; G is (size, 0) for a problem without
+    constraints. Read from :class:`~optim.solvers.nsga2_arrays.ArrayNSGA2`'s arrays where it keeps them."""
+    arrays = algorithm.population_arrays if isinstance(algorithm, ArrayNSGA2) else None
+    if arrays is not None:
+        G = arrays.values["G"] if problem.n_constr else np.zeros((len(arrays), 0))
+        return arrays.X, arrays.F, G
+    pop = algorithm.pop
     X = population_rows(pop, "X")
     G = population_rows(pop, "G") if problem.n_constr else np.zeros((len(X), 0))
     return X, population_rows(pop, "F"), G
@@ -208,10 +200,10 @@ def _set_up(settings: PopulationSettings, adapter: PymooAdapter, n_obj: int) -> 
     return algorithm
 
 
-def _generation_row(problem: Problem, adapter: PymooAdapter, pop,
+def _generation_row(problem: Problem, adapter: PymooAdapter, algorithm: Algorithm,
                     generation: int) -> tuple[dict[str, float], np.ndarray]:
     """history.csv's row of one generation (hypervolume aside) and its feasible front (minimisation form)."""
-    X, F, G = _population_arrays(problem, pop)
+    X, F, G = _population_arrays(problem, algorithm)
     _, front_F, n_feasible = _feasible_front(X, F, G)
     row: dict[str, float] = {
         "generation": generation,
@@ -237,7 +229,7 @@ def _run_generations(problem: Problem, settings: PopulationSettings, algorithm: 
             interrupts.check()
             inject_fault("mid_generation")
             algorithm.next()
-            row, front_F = _generation_row(problem, adapter, algorithm.pop, len(history) + 1)
+            row, front_F = _generation_row(problem, adapter, algorithm, len(history) + 1)
             fronts.append(front_F)
             history.append(row)
             if settings.checkpoint_every and row["generation"] % settings.checkpoint_every == 0:
@@ -255,7 +247,7 @@ def _final_designs(problem: Problem, algorithm: Algorithm) -> np.ndarray:
     """The feasible non-dominated designs of the last population, in lexicographic order, (count, n_var)."""
     if algorithm.pop is None:  # interrupted before the first generation
         return np.zeros((0, problem.n_var))
-    X, F, G = _population_arrays(problem, algorithm.pop)
+    X, F, G = _population_arrays(problem, algorithm)
     if F.shape != (len(X), problem.n_obj):  # interrupted while the first population was evaluated: F not yet set
         return np.zeros((0, problem.n_var))
     front_X, _, _ = _feasible_front(X, F, G)

@@ -7,7 +7,8 @@ to the checkpoint's journal. A run restored from it continues with the same rand
 same population, so that it ends with the front of the uninterrupted run, byte for byte.
 
 The pickle names the classes and functions it holds by module path (pymoo's, and this package's
-:class:`~optim.solvers.moead.ConstrainedMOEAD`, :class:`~optim.solvers.survival.RankAndCrowdingOnArrays`,
+:class:`~optim.solvers.moead.ConstrainedMOEAD`, :class:`~optim.solvers.nsga2_arrays.ArrayNSGA2` — whose
+population is pickled as its arrays —, :class:`~optim.solvers.survival.RankAndCrowdingOnArrays`,
 :func:`~optim.solvers.moea.nsga3_tournament`…): moving one of them is a new checkpoint format
 (:data:`optim.checkpoint.FORMAT`), so that a checkpoint of the old layout is refused in one line
 rather than failing to unpickle.
