@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from optim.atomic import atomic_write_json, atomic_write_text, default_file_mode  # noqa: F401 - re-exported
+from optim.csv_writer import csv_text, rows_csv_text
 from optim.errors import InputError
 from optim.problem import Problem
 from optim.run_directory import (  # noqa: F401 - the names and readers of a run directory, re-exported
@@ -81,15 +82,14 @@ def constraint_column(name: str) -> str:
     return f"g_{name}"
 
 
-def pareto_frame(problem: Problem, result: Result) -> pd.DataFrame:
-    """The Pareto set as a table: variables, objectives, constraints (units in the names).
+def pareto_columns(problem: Problem, result: Result) -> dict[str, Any]:
+    """The Pareto set's columns, in pareto.csv's order: variables, objectives, constraints (units in the names).
 
     A catalogue variable's column holds the row's position in the catalogue (what ``pick`` and ``evaluate`` read
     back); beside it, ``<variable>_designation`` names the row (``CHS 114.3x6.3``) and ``<variable>_<column>``
-    gives each of its numbers (``leg_1_tube_outside_diameter_mm``), as the catalogue holds them.
+    gives each of its numbers (``leg_1_tube_outside_diameter_mm``), as the catalogue holds them. Raises
+    FloatingPointError where a number is not finite (pareto.csv never holds NaN or inf).
     """
-    import pandas as pd
-
     columns: dict[str, Any] = {}
     text_columns: list[str] = []
     for j, variable in enumerate(problem.variables):
@@ -106,10 +106,17 @@ def pareto_frame(problem: Problem, result: Result) -> pd.DataFrame:
     for k, name in enumerate(problem.constraint_names):
         columns[constraint_column(name)] = result.G[:, k]
     columns.update(result.columns)  # a robust run's nominal objectives and verification
-    frame = pd.DataFrame(columns)
-    if not np.all(np.isfinite(frame.drop(columns=text_columns).to_numpy(dtype=float))):
-        raise FloatingPointError("refusing to write a non-finite value to pareto.csv")
-    return frame
+    for name, values in columns.items():
+        if name not in text_columns and not np.all(np.isfinite(np.asarray(values, dtype=float))):
+            raise FloatingPointError("refusing to write a non-finite value to pareto.csv")
+    return columns
+
+
+def pareto_frame(problem: Problem, result: Result) -> pd.DataFrame:
+    """The Pareto set as a table (:func:`pareto_columns`), pareto.csv's content."""
+    import pandas as pd
+
+    return pd.DataFrame(pareto_columns(problem, result))
 
 
 def git_commit() -> str | None:
@@ -126,11 +133,11 @@ def git_commit() -> str | None:
 
 def versions() -> dict[str, str]:
     """run.json's ``versions``: what a checkpoint records (:func:`optim.checkpoint.library_versions`) and pandas."""
-    import pandas as pd
+    from importlib.metadata import version
 
     from optim.checkpoint import library_versions
 
-    return {**library_versions(), "pandas": pd.__version__}
+    return {**library_versions(), "pandas": version("pandas")}  # pandas itself is not imported by a run
 
 
 def write_run(
@@ -143,18 +150,15 @@ def write_run(
     extra: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Write the four files of a run directory; return the run.json content."""
-    import pandas as pd
-
     io_start = time.perf_counter()
     from optim.checkpoint import inject_fault
 
     atomic_write_text(run_dir / CONFIG_YAML, config_file_text(resolved_config_yaml))
-    atomic_write_text(run_dir / PARETO_CSV, pareto_frame(problem, result).to_csv(index=False))
+    atomic_write_text(run_dir / PARETO_CSV, csv_text(pareto_columns(problem, result)))
     inject_fault("between_result_files")
-    history = pd.DataFrame(result.history)
-    atomic_write_text(run_dir / HISTORY_CSV, history.to_csv(index=False, na_rep=""))
+    atomic_write_text(run_dir / HISTORY_CSV, rows_csv_text(result.history))
     for name, rows in result.tables.items():
-        atomic_write_text(run_dir / name, pd.DataFrame(rows).to_csv(index=False, na_rep=""))
+        atomic_write_text(run_dir / name, rows_csv_text(rows))
     io_seconds = time.perf_counter() - io_start
     info = run_info(problem, result, seed, started, io_seconds)
     if extra:
