@@ -28,6 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from optim.blas_threads import users_environment
 from optim.timing import PairedRatio, speed_text
 
 #: alternating rounds of the whole-process rows (issue 31: the median of at least 3 pairs)
@@ -114,7 +115,7 @@ def bench_default_run(rounds: int = PROCESS_ROUNDS) -> list[str]:
         for k in range(rounds):
             run, out = _default_run(Path(work), f"auto-{k}", None)
             single, _ = _default_run(Path(work), f"one-{k}", "1")
-            peer = timed_process([sys.executable, "-c", PEER_RUN])
+            peer = timed_process([sys.executable, "-c", PEER_RUN], env=users_environment())
             split = json.loads((out / "run.json").read_text(encoding="utf-8"))["timings_s"]
             for key, value in (("wall", run.wall), ("cpu", run.cpu), ("wall 1", single.wall), ("cpu 1", single.cpu),
                                ("peer wall", peer.wall), ("peer cpu", peer.cpu), ("first", run.first_line),

@@ -55,8 +55,8 @@ LAYERS: dict[str, tuple[str, ...]] = {
                                 "optim.problem.terms",
                                 "optim.problem.uncertain", "optim.problem.margins", "optim.problem.worst_cases",
                                 "optim.pymoo_problem"),
-    "leaves": ("optim.atomic", "optim.designs", "optim.errors", "optim.indicators", "optim.interrupts",
-               "optim.native_output",
+    "leaves": ("optim.atomic", "optim.blas_threads", "optim.csv_writer", "optim.designs", "optim.errors",
+               "optim.indicators", "optim.interrupts", "optim.native_output",
                "optim.os_errors", "optim.pareto", "optim.plotting", "optim.sampling", "optim.schema",
                "optim.statistics", "optim.tables", "optim.timing", "optim.yaml_reader"),
 }
