@@ -274,40 +274,63 @@ _POOL: dict[str, object] = {}
 class ThreadChoice:
     """How many threads the column loop uses, chosen by measuring: threads that never cost.
 
-    Two threads are faster on a quiet machine (1.26× for the default QTT run here) but not when another process
+    Two threads are faster on a quiet machine (1.2–1.3× for the default QTT run here) but not when another process
     holds the second core. So the calls alternate between all threads and one for :data:`TRIALS` pairs, and the
-    faster per column (median) is kept for the next :data:`KEEP` calls, then measured again — a busy spell that
-    starts later is seen within those calls. The numbers do not depend on the choice (every column is the same
-    compiled code); only the time does.
+    faster per column (median) is kept for :data:`KEEP` calls, then measured again — a busy spell that starts later
+    is seen within those calls. Measuring costs the slower count's calls, so a clear verdict (one count
+    :data:`CLEAR` × faster) is confirmed with a single pair and, while it holds, kept twice as long each time (up to
+    :data:`LONGEST_KEEP` calls); a close or changed one is measured in full again and kept :data:`KEEP` calls. The
+    numbers do not depend on the choice (every column is the same compiled code); only the time does.
     """
 
-    #: calls with all threads and with one, alternating, per measurement
+    #: pairs of calls (all threads, one) in a full measurement
     TRIALS = 3
-    #: calls that use the choice before it is measured again
+    #: calls that use a new or close choice before it is measured again
     KEEP = 60
+    #: the longest a confirmed choice is kept [calls]
+    LONGEST_KEEP = 480
+    #: the ratio of the two counts' times that makes a verdict clear
+    CLEAR = 1.2
 
     def __init__(self, most: int) -> None:
         self.most = most
         self.chosen = most
         self._times: dict[int, list[float]] = {most: [], 1: []}
+        self._pairs = self.TRIALS  # pairs in the current measurement
+        self._keep = self.KEEP  # calls the choice is kept after it
         self._cycle = -1  # the last call's position in its measure-then-keep cycle
 
     def next_count(self) -> int:
         """The thread count of the next call: a trial while measuring, else the choice."""
-        self._cycle = (self._cycle + 1) % (2 * self.TRIALS + self.KEEP)
-        if self._cycle < 2 * self.TRIALS:
+        self._cycle += 1
+        if self._cycle >= 2 * self._pairs + self._keep:  # a new measurement
+            self._cycle = 0
+        if self._cycle < 2 * self._pairs:
             return self.most if self._cycle % 2 == 0 else 1
         return self.chosen
 
     def record(self, threads: int, seconds_per_column: float) -> None:
         """A trial call's time; after the last trial of a measurement, the faster count is chosen."""
         cycle = self._cycle
-        if cycle >= 2 * self.TRIALS:
+        if cycle >= 2 * self._pairs:
             return
         self._times[threads].append(seconds_per_column)
-        if cycle == 2 * self.TRIALS - 1:
+        if cycle == 2 * self._pairs - 1:
+            if not all(self._times.values()):  # a trial call too small to be a sample: measured again at once
+                self._pairs, self._keep, self._times = self.TRIALS, 0, {self.most: [], 1: []}
+                return
             medians = {count: float(np.median(values)) for count, values in self._times.items()}
-            self.chosen = self.most if medians[self.most] <= medians[1] else 1
+            chosen = self.most if medians[self.most] <= medians[1] else 1
+            clear = max(medians.values()) >= self.CLEAR * min(medians.values())
+            if self._pairs == 1 and not (clear and chosen == self.chosen):
+                # a confirmation that failed: measured in full at once, the choice unchanged until then
+                self._pairs, self._keep = self.TRIALS, 0
+            else:
+                confirmed = self._pairs == 1
+                self._keep = min(2 * self._keep, self.LONGEST_KEEP) if confirmed else self.KEEP
+                self._pairs = 1 if clear else self.TRIALS
+                self.chosen = chosen
+            self._cycle = 2 * self._pairs - 1  # the keep starts with the next call
             self._times = {self.most: [], 1: []}
 
 

@@ -112,7 +112,51 @@ def test_threads_are_chosen_by_measurement_and_never_change_the_numbers(monkeypa
 
     problem = QTTDimensionalProblem()
     X = random_designs(problem, 60)
+    assert choice.chosen == 1
     results = [problem.evaluate(X).F for _ in range(2 * ThreadChoice.TRIALS + 2)]  # trials with 2 and 1 threads
     assert all(np.array_equal(results[0], other) for other in results[1:])
     monkeypatch.setenv("OPTIM_THREADS", "2")
     assert QTTDimensionalProblem().batch_function._threads is None
+
+
+def _measure(choice, one_thread_time: float, pairs: int) -> list[int]:
+    """Run one measurement of ``pairs`` pairs through a ThreadChoice (two threads taking 1.0 s a column)."""
+    counts = []
+    for _ in range(2 * pairs):
+        counts.append(choice.next_count())
+        choice.record(counts[-1], 1.0 if counts[-1] == 2 else one_thread_time)
+    return counts
+
+
+def _kept(choice) -> int:
+    """The calls the current choice is kept before the next measurement begins."""
+    kept = 0
+    while (choice.next_count(), choice._cycle)[1] != 0 and kept < 10_000:
+        kept += 1
+    choice._cycle = -1  # the trial call just asked for is asked again by the next measurement
+    return kept
+
+
+def test_a_clear_choice_is_confirmed_by_one_pair_and_kept_longer_each_time():
+    """Measuring costs the slower count's calls: a clear verdict (one count 1.2× faster) is confirmed by a single
+    pair and kept twice as long each time it holds, up to LONGEST_KEEP; a confirmation that fails is followed at
+    once by a full measurement, which alone may change the choice; a close verdict is measured in full each time."""
+    from optim.batch import ThreadChoice
+
+    choice = ThreadChoice(2)
+    assert _measure(choice, 0.5, ThreadChoice.TRIALS) == [2, 1] * ThreadChoice.TRIALS and choice.chosen == 1
+    keeps = [_kept(choice)]
+    for _ in range(4):
+        assert _measure(choice, 0.5, 1) == [2, 1] and choice.chosen == 1
+        keeps.append(_kept(choice))
+    assert keeps == [ThreadChoice.KEEP, 120, 240, ThreadChoice.LONGEST_KEEP, ThreadChoice.LONGEST_KEEP]
+    # the second core becomes free: the confirmation fails, the choice stands until the full measurement made at once
+    _measure(choice, 1.5, 1)
+    assert choice.chosen == 1 and _kept(choice) == 0
+    assert _measure(choice, 1.5, ThreadChoice.TRIALS) == [2, 1] * ThreadChoice.TRIALS and choice.chosen == 2
+    assert _kept(choice) == ThreadChoice.KEEP
+    # a close verdict (1.1×) is measured in full every time, and kept KEEP calls
+    close = ThreadChoice(2)
+    for _ in range(3):
+        assert _measure(close, 1.1, ThreadChoice.TRIALS) == [2, 1] * ThreadChoice.TRIALS and close.chosen == 2
+        assert _kept(close) == ThreadChoice.KEEP
