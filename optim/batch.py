@@ -275,15 +275,17 @@ class ThreadChoice:
     """How many threads the column loop uses, chosen by measuring: threads that never cost.
 
     Two threads are faster on a quiet machine (1.2–1.3× for the default QTT run here) but not when another process
-    holds the second core. So the calls alternate between all threads and one for :data:`TRIALS` pairs, and the
-    faster per column (median) is kept for :data:`KEEP` calls, then measured again — a busy spell that starts later
-    is seen within those calls. Measuring costs the slower count's calls, so a clear verdict (one count
-    :data:`CLEAR` × faster) is confirmed with a single pair and, while it holds, kept twice as long each time (up to
-    :data:`LONGEST_KEEP` calls); a close or changed one is measured in full again and kept :data:`KEEP` calls. The
-    numbers do not depend on the choice (every column is the same compiled code); only the time does.
+    holds the second core. So the calls alternate between all threads and one, and the faster per column (median)
+    is kept for :data:`KEEP` calls, then measured again — a busy spell that starts later is seen within those calls.
+    Measuring costs the slower count's calls (with the other core busy, each call with all threads waits for a
+    starved one), so a measurement is one pair when its verdict is clear (one count :data:`CLEAR` × faster) and
+    :data:`TRIALS` pairs when it is close; a clear verdict is confirmed by one pair and, while it holds, kept twice as
+    long each time (up to :data:`LONGEST_KEEP` calls); a confirmation that fails is followed at once by a full
+    measurement, which alone changes the choice. The numbers do not depend on the choice (every column is the same
+    compiled code); only the time does.
     """
 
-    #: pairs of calls (all threads, one) in a full measurement
+    #: pairs of calls (all threads, one) in a measurement whose first pair was close, or after a failed confirmation
     TRIALS = 3
     #: calls that use a new or close choice before it is measured again
     KEEP = 60
@@ -296,8 +298,9 @@ class ThreadChoice:
         self.most = most
         self.chosen = most
         self._times: dict[int, list[float]] = {most: [], 1: []}
-        self._pairs = self.TRIALS  # pairs in the current measurement
+        self._pairs = 1  # pairs in the current measurement: the first is one pair, extended when it is close
         self._keep = self.KEEP  # calls the choice is kept after it
+        self._decided = False  # whether a measurement has chosen yet
         self._cycle = -1  # the last call's position in its measure-then-keep cycle
 
     def next_count(self) -> int:
@@ -322,14 +325,17 @@ class ThreadChoice:
             medians = {count: float(np.median(values)) for count, values in self._times.items()}
             chosen = self.most if medians[self.most] <= medians[1] else 1
             clear = max(medians.values()) >= self.CLEAR * min(medians.values())
-            if self._pairs == 1 and not (clear and chosen == self.chosen):
+            if self._pairs == 1 and not self._decided and not clear:
+                self._pairs = self.TRIALS  # the first pair was close: the measurement goes on to its full length
+                return
+            if self._pairs == 1 and self._decided and not (clear and chosen == self.chosen):
                 # a confirmation that failed: measured in full at once, the choice unchanged until then
                 self._pairs, self._keep = self.TRIALS, 0
             else:
-                confirmed = self._pairs == 1
+                confirmed = self._pairs == 1 and self._decided
                 self._keep = min(2 * self._keep, self.LONGEST_KEEP) if confirmed else self.KEEP
                 self._pairs = 1 if clear else self.TRIALS
-                self.chosen = chosen
+                self.chosen, self._decided = chosen, True
             self._cycle = 2 * self._pairs - 1  # the keep starts with the next call
             self._times = {self.most: [], 1: []}
 

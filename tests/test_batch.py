@@ -103,10 +103,10 @@ def test_threads_are_chosen_by_measurement_and_never_change_the_numbers(monkeypa
 
     choice = ThreadChoice(2)
     counts = []
-    for _ in range(2 * ThreadChoice.TRIALS):
+    for _ in range(2):
         counts.append(choice.next_count())
         choice.record(counts[-1], 1.0 if counts[-1] == 2 else 0.5)  # one thread faster: a busy second core
-    assert counts == [2, 1] * ThreadChoice.TRIALS and choice.chosen == 1
+    assert counts == [2, 1] and choice.chosen == 1  # a clear verdict: one pair
     assert {choice.next_count() for _ in range(ThreadChoice.KEEP)} == {1}
     assert choice.next_count() == 2  # measured again
 
@@ -138,13 +138,14 @@ def _kept(choice) -> int:
 
 
 def test_a_clear_choice_is_confirmed_by_one_pair_and_kept_longer_each_time():
-    """Measuring costs the slower count's calls: a clear verdict (one count 1.2× faster) is confirmed by a single
-    pair and kept twice as long each time it holds, up to LONGEST_KEEP; a confirmation that fails is followed at
-    once by a full measurement, which alone may change the choice; a close verdict is measured in full each time."""
+    """Measuring costs the slower count's calls: a clear first pair (one count 1.2× faster) decides, and a clear
+    verdict is confirmed by a single pair and kept twice as long each time it holds, up to LONGEST_KEEP; a
+    confirmation that fails is followed at once by a full measurement, which alone may change the choice; a close
+    pair is extended to a full measurement, and a close verdict is measured in full each time."""
     from optim.batch import ThreadChoice
 
     choice = ThreadChoice(2)
-    assert _measure(choice, 0.5, ThreadChoice.TRIALS) == [2, 1] * ThreadChoice.TRIALS and choice.chosen == 1
+    assert _measure(choice, 0.5, 1) == [2, 1] and choice.chosen == 1
     keeps = [_kept(choice)]
     for _ in range(4):
         assert _measure(choice, 0.5, 1) == [2, 1] and choice.chosen == 1
@@ -155,8 +156,9 @@ def test_a_clear_choice_is_confirmed_by_one_pair_and_kept_longer_each_time():
     assert choice.chosen == 1 and _kept(choice) == 0
     assert _measure(choice, 1.5, ThreadChoice.TRIALS) == [2, 1] * ThreadChoice.TRIALS and choice.chosen == 2
     assert _kept(choice) == ThreadChoice.KEEP
-    # a close verdict (1.1×) is measured in full every time, and kept KEEP calls
+    # a close first pair (1.1×) is extended to a full measurement; a close verdict is measured in full every time
     close = ThreadChoice(2)
+    assert _measure(close, 1.1, ThreadChoice.TRIALS) == [2, 1] * ThreadChoice.TRIALS and close.chosen == 2
     for _ in range(3):
-        assert _measure(close, 1.1, ThreadChoice.TRIALS) == [2, 1] * ThreadChoice.TRIALS and close.chosen == 2
         assert _kept(close) == ThreadChoice.KEEP
+        assert _measure(close, 1.1, ThreadChoice.TRIALS) == [2, 1] * ThreadChoice.TRIALS and close.chosen == 2
