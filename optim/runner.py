@@ -135,7 +135,9 @@ def _interruptible_solve(problem, settings, progress: ProgressCallback | None, v
 
     The solvers turn a stop during their steps into a partial result; one during their setup (building
     the NLP, restoring a checkpoint, a stop asked for while the run directory was made) leaves them by
-    KeyboardInterrupt, caught here, so that the caller still writes run.json.
+    KeyboardInterrupt, caught here, so that the caller still writes run.json. So does an exception the stop
+    raised: a signal that lands while a solver imports a C extension on first use (the hybrid's scipy.stats, whose
+    HiGHS module then fails with ``ImportError: initialization failed``, raised from the KeyboardInterrupt).
     """
     result: Result | None = None
     try:
@@ -143,6 +145,9 @@ def _interruptible_solve(problem, settings, progress: ProgressCallback | None, v
             result = solve(problem, settings, progress, verbose=verbose, checkpoint=checkpoint)
     except KeyboardInterrupt:
         pass
+    except Exception as exc:
+        if not interrupts.carries_interrupt(exc):
+            raise
     return verified_front(problem, stopped_before_result(problem) if result is None else result, progress)
 
 

@@ -270,3 +270,30 @@ def test_sigterm_in_the_first_two_seconds_leaves_no_directory_or_an_interrupted_
     out = tmp_path / "run"
     code, stderr = _signalled_after(seconds, "run", config, "--out", str(out), *settings)
     _check_early_stop(solver, out, code, stderr, early_references(solver))
+
+
+def test_a_stop_that_breaks_a_solvers_first_import_is_an_interrupted_run(monkeypatch):
+    """SIGTERM 1.5 s into a hybrid run landed while the hybrid imported scipy.stats on first use: HiGHS's C module
+    failed with ``ImportError: initialization failed`` raised from the KeyboardInterrupt, and the run ended in a
+    traceback with exit 1 (CI, Python 3.11). Such an exception is the stop: the run is interrupted, not failed; an
+    ImportError of its own stays an error."""
+    from optim import runner
+
+    assembled = assemble(QTT_CONFIG, [])
+
+    def import_broken_by_the_signal(*args, **kwargs):
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as stop:
+            raise ImportError("initialization failed") from stop
+
+    monkeypatch.setattr(runner, "solve", import_broken_by_the_signal)
+    result = runner._interruptible_solve(assembled.problem, assembled.config.algorithm, None, False, Checkpoint(None))
+    assert result.partial and result.status == "interrupted" and len(result.X) == 0
+
+    def missing_module(*args, **kwargs):
+        raise ImportError("No module named 'not_installed'")
+
+    monkeypatch.setattr(runner, "solve", missing_module)
+    with pytest.raises(ImportError, match="not_installed"):
+        runner._interruptible_solve(assembled.problem, assembled.config.algorithm, None, False, Checkpoint(None))
