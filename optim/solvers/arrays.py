@@ -99,13 +99,17 @@ class ArrayEvaluator(Evaluator):
         if not pymoo_default_violation_rule():  # pragma: no cover - a pymoo with another default
             return super()._eval(problem, pop, evaluate_values_of, **kwargs)
         X = np.array([individual.X for individual in pop])
-        values, violation, keys = evaluated_arrays(problem, X, evaluate_values_of, **kwargs)
-        for i, individual in enumerate(pop):
-            for key, value in values.items():
-                # a row of the problem's array is a view: copied, as pymoo's Population.set does (its issue #455)
-                individual.set(key, value[i].copy() if value.ndim > 1 else value[i])
-            individual.CV = violation[i:i + 1].copy()  # pymoo's cached CV: array([calc_cv(G, H)])
-            individual.evaluated.update(keys)
+        set_evaluated(pop, *evaluated_arrays(problem, X, evaluate_values_of, **kwargs))
+
+
+def set_evaluated(pop, values: dict[str, np.ndarray], violation: np.ndarray, evaluated: frozenset[str]) -> None:
+    """Each individual's values, violation and evaluated keys, row by row, as pymoo's ``Evaluator`` leaves them."""
+    for i, individual in enumerate(pop):
+        for key, value in values.items():
+            # a row of the problem's array is a view: copied, as pymoo's Population.set does (its issue #455)
+            individual.set(key, value[i].copy() if value.ndim > 1 else value[i])
+        individual.CV = violation[i:i + 1].copy()  # pymoo's cached CV: array([calc_cv(G, H)])
+        individual.evaluated.update(evaluated)
 
 
 @dataclass
@@ -167,26 +171,11 @@ class PopulationArrays:
         """pymoo's ``Population`` of these designs, each ``Individual`` as pymoo's NSGA-II leaves it (``X``, the
         evaluated values, ``CV``; ``rank`` and ``crowding`` where ranked)."""
         pop = Population.new("X", self.X.copy())
-        for i, individual in enumerate(pop):
-            for key, value in self.values.items():
-                individual.set(key, value[i].copy() if value.ndim > 1 else value[i])
-            individual.CV = self.CV[i:i + 1].copy()
-            individual.evaluated.update(self.evaluated)
-            if not np.isnan(self.rank[i]):
-                individual.set("rank", int(self.rank[i]))
-                individual.set("crowding", self.crowding[i])
+        set_evaluated(pop, self.values, self.CV, self.evaluated)
+        for i in np.flatnonzero(~np.isnan(self.rank)):
+            pop[i].set("rank", int(self.rank[i]))
+            pop[i].set("crowding", self.crowding[i])
         return pop
-
-
-def _tournament_arrays(pop) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(violation, objectives, crowding with NaN where unset) of a ``Population`` or :class:`PopulationArrays`."""
-    if isinstance(pop, PopulationArrays):
-        return pop.CV, pop.F, pop.crowding
-    cv = np.array([individual.CV[0] for individual in pop], dtype=float)
-    F = np.array([individual.F for individual in pop], dtype=float)
-    crowding = np.array([np.nan if (c := individual.get("crowding")) is None else c for individual in pop],
-                        dtype=float)
-    return cv, F, crowding
 
 
 def binary_tournament(pop, P, algorithm, random_state=None, **kwargs):
@@ -210,7 +199,8 @@ def binary_tournament(pop, P, algorithm, random_state=None, **kwargs):
         raise ValueError("Only implemented for binary tournament!")
     if algorithm.tournament_type != "comp_by_dom_and_crowding":  # pragma: no cover - NSGA-II's only type
         raise ValueError(f"tournament type {algorithm.tournament_type!r} is not NSGA-II's")
-    cv, F, crowding = _tournament_arrays(pop)
+    arrays = pop if isinstance(pop, PopulationArrays) else PopulationArrays.of(pop)
+    cv, F, crowding = arrays.CV, arrays.F, arrays.crowding
     a, b = P[:, 0], P[:, 1]
     winner = np.full(n_tournaments, -1, dtype=P.dtype)
     tie = np.zeros(n_tournaments, dtype=bool)

@@ -168,14 +168,17 @@ def _feasible_front(pop_X, pop_F, pop_G):
     return Xf[keep], Ff[keep], int(feasible.sum())
 
 
-def _population_arrays(problem: Problem, algorithm: Algorithm) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _population_arrays(problem: Problem, algorithm: Algorithm) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """(X, F, G) of the algorithm's population, pymoo's minimisation form; G is (size, 0) for a problem without
-    constraints. Read from :class:`~optim.solvers.nsga2_arrays.ArrayNSGA2`'s arrays where it keeps them."""
+    constraints; None before there is a population. Read from :class:`~optim.solvers.nsga2_arrays.ArrayNSGA2`'s
+    arrays where it keeps them (without building pymoo's Population from them)."""
     arrays = algorithm.population_arrays if isinstance(algorithm, ArrayNSGA2) else None
     if arrays is not None:
         G = arrays.values["G"] if problem.n_constr else np.zeros((len(arrays), 0))
         return arrays.X, arrays.F, G
     pop = algorithm.pop
+    if pop is None:
+        return None
     X = population_rows(pop, "X")
     G = population_rows(pop, "G") if problem.n_constr else np.zeros((len(X), 0))
     return X, population_rows(pop, "F"), G
@@ -245,9 +248,10 @@ def _run_generations(problem: Problem, settings: PopulationSettings, algorithm: 
 
 def _final_designs(problem: Problem, algorithm: Algorithm) -> np.ndarray:
     """The feasible non-dominated designs of the last population, in lexicographic order, (count, n_var)."""
-    if algorithm.pop is None:  # interrupted before the first generation
+    arrays = _population_arrays(problem, algorithm)
+    if arrays is None:  # interrupted before the first generation
         return np.zeros((0, problem.n_var))
-    X, F, G = _population_arrays(problem, algorithm)
+    X, F, G = arrays
     if F.shape != (len(X), problem.n_obj):  # interrupted while the first population was evaluated: F not yet set
         return np.zeros((0, problem.n_var))
     front_X, _, _ = _feasible_front(X, F, G)

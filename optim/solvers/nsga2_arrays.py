@@ -92,7 +92,8 @@ class ArrayNSGA2(NSGA2):
 
     @property
     def population_arrays(self) -> PopulationArrays | None:
-        """The current designs as arrays (None until the first generation has been run)."""
+        """The current designs as arrays (None until the first generation has been run; read from pymoo's
+        ``Population`` after the first generation, which pymoo's own code runs)."""
         if self._arrays is None and self.is_initialized and self._population is not None:
             self._arrays = PopulationArrays.of(self._population)
         return self._arrays
@@ -131,7 +132,6 @@ class ArrayNSGA2(NSGA2):
         """One generation: pymoo's ``Algorithm.next`` (infill, evaluation, advance), on arrays after the first."""
         if not self.is_initialized:
             super().next()  # sampling, evaluation and the first survival: pymoo's code on its Population
-            self._arrays = PopulationArrays.of(self._population)
             return
         current = self.population_arrays
         X = self._offspring_designs(current)
@@ -143,10 +143,9 @@ class ArrayNSGA2(NSGA2):
                                                             algorithm=self)
             self.evaluator.n_eval += len(X)
             merged = current.merged(PopulationArrays.evaluated_designs(X, values, violation, evaluated))
-        rank, crowding = merged.rank.copy(), merged.crowding.copy()
+        # ranks and crowding distances set in place, as pymoo sets them on its individuals
         survivors = rank_and_crowding_survivors(self.survival, self.problem, merged.F, merged.CV, self.pop_size,
-                                                rank, crowding, self.random_state)
-        merged.rank, merged.crowding = rank, crowding
+                                                merged.rank, merged.crowding, self.random_state)
         self._arrays, self._population, self._optimum = merged.take(survivors), None, None
         self.off = None
         self._post_advance()
